@@ -1,0 +1,513 @@
+"""Read an ASM from a file or from text, safely, with every problem located.
+
+Files may come from strangers (the paper's RoboEarth outlook). Before lxml sees a byte, the input
+is size-limited, compressed input is refused and so is any DTD or entity declaration; lxml then
+runs with entity resolution, network access and DTD loading off. XInclude is never processed and
+``xsi:schemaLocation`` is never followed (unknown attributes are errors anyway).
+
+Checks run in three passes, each reporting every problem it finds in document order:
+1. structure and values (this module), with messages that name the valid choices;
+2. the XSD (:mod:`mp_gym.asm.schema`), generated from the vocabulary, as the contract other tools
+   validate against;
+3. the graph (:mod:`mp_gym.asm.graph`): reachability of states and of a terminal state.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from lxml import etree
+
+from mp_gym.asm.model import ASM, EnvItem, ParameterDecl, Position, State, Transition
+from mp_gym.errors import ASMError, ParameterError, choices
+from mp_gym.vocabulary import (
+    PRESHAPE_ALIASES,
+    PRIMITIVES,
+    STATE_TYPES,
+    Event,
+    Kind,
+    Movement,
+    ParamSpec,
+    Preshape,
+    Primitive,
+    check_scalar,
+    check_vector,
+)
+
+#: Refuse inputs larger than this many bytes.
+MAX_BYTES = 1 << 20
+#: Deepest element nesting a valid ASM needs is 4 (statemachine/state/path/position).
+MAX_DEPTH = 12
+#: Attributes on one element (a valid ASM uses at most 4).
+MAX_ATTRIBUTES = 16
+#: Elements in one document.
+MAX_ELEMENTS = 50_000
+
+SHAPES = {"box": 3, "cylinder": 2, "sphere": 1}  # shape -> number of size values
+PARAMETER_TYPES = ("position",)
+
+_DECLARATION = re.compile(r"<!(DOCTYPE|ENTITY|ELEMENT|ATTLIST)", re.IGNORECASE)
+_COMPRESSED_MAGIC = (b"\x1f\x8b", b"BZh", b"\xfd7zXZ", b"PK\x03\x04", b"\x28\xb5\x2f\xfd")
+
+
+def _secure_parser() -> etree.XMLParser:
+    return etree.XMLParser(
+        resolve_entities=False,
+        no_network=True,
+        load_dtd=False,
+        dtd_validation=False,
+        huge_tree=False,
+        remove_comments=True,
+        remove_pis=True,
+        collect_ids=False,
+    )
+
+
+def _read_source(source: str | bytes | os.PathLike) -> tuple[bytes, str]:
+    """The raw bytes of ``source`` and the name to report errors under."""
+    if isinstance(source, bytes):
+        return source, "<string>"
+    if isinstance(source, str) and source.lstrip().startswith("<"):
+        return source.encode("utf-8"), "<string>"
+    path = Path(source)
+    try:
+        with path.open("rb") as handle:
+            data = handle.read(MAX_BYTES + 1)
+    except OSError as exc:
+        raise ASMError(f"cannot read the file: {exc.strerror or exc}", file=str(path)) from None
+    return data, str(path)
+
+
+def _safe_tree(data: bytes) -> etree._Element:
+    if len(data) > MAX_BYTES:
+        raise ASMError(f"input larger than the limit of {MAX_BYTES} bytes; an ASM is a few KiB")
+    if data.startswith(_COMPRESSED_MAGIC):
+        raise ASMError("compressed input is not accepted; give the plain XML text")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ASMError(f"not UTF-8 text (byte {exc.start}); ASM files are UTF-8 XML") from None
+    found = _DECLARATION.search(text)
+    if found:
+        line = text.count("\n", 0, found.start()) + 1
+        raise ASMError(
+            f"'<!{found.group(1)}' is not allowed: ASMs take no DTD and no entity declarations",
+            line=line,
+        )
+    try:
+        root = etree.fromstring(text.encode("utf-8"), _secure_parser())
+    except etree.XMLSyntaxError as exc:
+        line = exc.lineno or 0
+        message = str(exc.msg if hasattr(exc, "msg") else exc)
+        message = re.sub(r", line \d+, column \d+$", "", message)
+        raise ASMError(f"malformed XML: {message}", line=line) from None
+    for count, element in enumerate(root.iter(), start=1):
+        if count > MAX_ELEMENTS:
+            raise ASMError(f"more than {MAX_ELEMENTS} elements", line=element.sourceline or 0)
+        if not isinstance(element.tag, str):
+            raise ASMError("entity references are not allowed", line=element.sourceline or 0)
+        if len(element.attrib) > MAX_ATTRIBUTES:
+            raise ASMError(
+                f"{len(element.attrib)} attributes; at most {MAX_ATTRIBUTES} allowed",
+                line=element.sourceline or 0,
+                element=_tag(element),
+            )
+    _check_depth(root)
+    return root
+
+
+def _check_depth(root: etree._Element) -> None:
+    stack = [(root, 1)]
+    while stack:
+        element, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            raise ASMError(
+                f"elements nested deeper than {MAX_DEPTH} levels",
+                line=element.sourceline or 0,
+                element=_tag(element),
+            )
+        stack.extend((child, depth + 1) for child in element)
+
+
+def _tag(element: etree._Element) -> str:
+    tag = element.tag if isinstance(element.tag, str) else "?"
+    return tag.split("}", 1)[1] if tag.startswith("{") else tag
+
+
+class _Reader:
+    """Builds the ASM value from the tree, collecting every problem."""
+
+    def __init__(self) -> None:
+        self.problems: list[ASMError] = []
+
+    def fail(self, element: etree._Element, reason: str) -> None:
+        self.problems.append(ASMError(reason, line=element.sourceline or 0, element=_tag(element)))
+
+    # -- small value readers -------------------------------------------------------------------
+
+    def attributes(self, element, required: tuple[str, ...], optional: tuple[str, ...] = ()):
+        for name in element.attrib:
+            if name not in required + optional:
+                valid = ", ".join(required + optional) or "none"
+                self.fail(element, f"unknown attribute '{name}'; valid attributes: {valid}")
+        for name in required:
+            if not element.get(name, "").strip():
+                self.fail(element, f"missing required attribute '{name}'")
+        return {name: element.get(name) for name in required + optional}
+
+    def numbers(self, element, text: str | None, count: int | tuple[int, ...], what: str):
+        counts = (count,) if isinstance(count, int) else count
+        words = (text or "").split()
+        try:
+            values = tuple(float(w) for w in words)
+        except ValueError:
+            values = None
+        if values is None or len(values) not in counts or not all(map(math.isfinite, values)):
+            expected = " or ".join(str(c) for c in counts)
+            self.fail(
+                element,
+                f"{what}: expected exactly {expected} finite numbers, got '{(text or '').strip()}'",
+            )
+            return None
+        return values
+
+    def no_children(self, element) -> None:
+        for child in element:
+            self.fail(child, f"unexpected element '{_tag(child)}' inside '{_tag(element)}'")
+
+    def only_children(self, element, valid: tuple[str, ...]) -> list:
+        kept = []
+        for child in element:
+            if _tag(child) in valid:
+                kept.append(child)
+            else:
+                self.fail(child, choices(_tag(child), valid, f"element inside '{_tag(element)}'"))
+        return kept
+
+    def position(self, element, objects: set[str], params: set[str]) -> Position | None:
+        attrs = self.attributes(element, (), ("object", "param", "offset"))
+        self.no_children(element)
+        text = (element.text or "").strip()
+        given = [f"{name}=" for name in ("object", "param") if attrs[name] is not None]
+        given += ["'x y z'"] if text else []
+        if len(given) != 1:
+            got = "nothing" if not given else " and ".join(given)
+            self.fail(
+                element,
+                "a position is exactly one of: literal 'x y z', object=NAME, "
+                f"param=NAME (got {got})",
+            )
+            return None
+        offset = (0.0, 0.0, 0.0)
+        if attrs["offset"] is not None:
+            offset = self.numbers(element, attrs["offset"], 3, "offset")
+            if offset is None:
+                return None
+        line = element.sourceline or 0
+        if text:
+            xyz = self.numbers(element, text, 3, "position")
+            return None if xyz is None else Position(xyz=xyz, offset=offset, line=line)
+        if attrs["object"] is not None:
+            if attrs["object"] not in objects:
+                self.fail(
+                    element,
+                    choices(
+                        attrs["object"],
+                        sorted(objects) or ["(none declared)"],
+                        "object in <environment>",
+                    ),
+                )
+                return None
+            return Position(object=attrs["object"], offset=offset, line=line)
+        if attrs["param"] not in params:
+            self.fail(
+                element,
+                choices(
+                    attrs["param"],
+                    sorted(params) or ["(none declared)"],
+                    "parameter in <parameters>",
+                ),
+            )
+            return None
+        return Position(param=attrs["param"], offset=offset, line=line)
+
+    # -- sections ------------------------------------------------------------------------------
+
+    def parameters(self, element) -> list[ParameterDecl]:
+        self.attributes(element, ())
+        decls = []
+        for child in self.only_children(element, ("parameter",)):
+            attrs = self.attributes(child, ("name",), ("type", "default"))
+            self.no_children(child)
+            kind = attrs["type"] or "position"
+            if kind not in PARAMETER_TYPES:
+                self.fail(child, choices(kind, PARAMETER_TYPES, "parameter type"))
+            default = None
+            if attrs["default"] is not None:
+                default = self.numbers(child, attrs["default"], 3, "default")
+            if attrs["name"]:
+                if any(d.name == attrs["name"] for d in decls):
+                    self.fail(child, f"duplicate parameter name '{attrs['name']}'")
+                decls.append(ParameterDecl(attrs["name"], kind, default, child.sourceline or 0))
+        return decls
+
+    def environment(self, element) -> list[EnvItem]:
+        self.attributes(element, ())
+        items: list[EnvItem] = []
+        for child in self.only_children(element, ("object", "obstacle")):
+            attrs = self.attributes(child, ("name", "shape", "size"), ("mass", "model"))
+            if not attrs["name"] or not attrs["shape"] or not attrs["size"]:
+                continue
+            if any(i.name == attrs["name"] for i in items):
+                self.fail(child, f"duplicate environment name '{attrs['name']}'")
+            shape = attrs["shape"]
+            if shape not in SHAPES:
+                self.fail(child, choices(shape, list(SHAPES), "shape"))
+                continue
+            size = self.numbers(child, attrs["size"], SHAPES[shape], f"size of a {shape}")
+            if size is not None and min(size) <= 0:
+                self.fail(child, f"size values must be positive, got '{attrs['size']}'")
+                size = None
+            mass = None
+            if attrs["mass"] is not None:
+                values = self.numbers(child, attrs["mass"], 1, "mass")
+                if values is not None and values[0] <= 0:
+                    self.fail(child, f"mass must be positive (kg), got '{attrs['mass']}'")
+                mass = values[0] if values else None
+            position = approach = None
+            for sub in self.only_children(child, ("position", "approach")):
+                self.attributes(sub, ())
+                self.no_children(sub)
+                if _tag(sub) == "position":
+                    position = self.numbers(sub, sub.text, 3, "position")
+                else:
+                    approach = self.vector(sub, ParamSpec("approach", Kind.VECTOR))
+            if not any(_tag(s) == "position" for s in child):
+                self.fail(
+                    child, f"{_tag(child)} '{attrs['name']}' needs a <position>x y z</position>"
+                )
+            if size is None or position is None:
+                continue
+            items.append(
+                EnvItem(
+                    attrs["name"],
+                    _tag(child),
+                    shape,
+                    size,
+                    position,
+                    mass,
+                    approach,
+                    attrs["model"],
+                    child.sourceline or 0,
+                )
+            )
+        return items
+
+    def vector(self, element, spec: ParamSpec):
+        values = self.numbers(element, element.text, 3, spec.name)
+        if values is None:
+            return None
+        try:
+            return check_vector(spec, values)
+        except ParameterError as exc:
+            self.fail(element, str(exc))
+            return None
+
+    def state(self, element, objects: set[str], params: set[str]) -> State | None:
+        attrs = self.attributes(element, ("name", "type"))
+        name, kind = attrs["name"], attrs["type"]
+        if not name or not kind:
+            return None
+        if kind not in STATE_TYPES:
+            self.fail(element, choices(kind, STATE_TYPES, "state type"))
+            return None
+        line = element.sourceline or 0
+        if kind in ("success", "failure"):
+            self.no_children(element)
+            return State(name, kind, {}, line)
+        spec = PRIMITIVES[Primitive(kind)]
+        values: dict[str, Any] = {}
+        for child in element:
+            tag = _tag(child)
+            try:
+                param = spec.param(tag)
+            except ParameterError as exc:
+                self.fail(child, f"in state '{name}': {exc}")
+                continue
+            if tag in values:
+                self.fail(child, f"parameter '{tag}' given twice in state '{name}'")
+                continue
+            value = self.param_value(child, param, objects, params)
+            if value is not None:
+                values[tag] = value
+        for required in spec.required:
+            if required not in values and not any(_tag(c) == required for c in element):
+                hint = " (a motion needs a target)" if required == "path" else ""
+                self.fail(
+                    element,
+                    f"state '{name}' ({kind}) lacks the required parameter <{required}>{hint}",
+                )
+        return State(name, kind, values, line)
+
+    def param_value(self, element, spec: ParamSpec, objects, params):
+        if spec.kind is Kind.PATH:
+            self.attributes(element, ())
+            waypoints = [
+                self.position(p, objects, params)
+                for p in self.only_children(element, ("position",))
+            ]
+            if not len(element):
+                self.fail(element, "a path needs at least one <position>")
+            return tuple(waypoints) if waypoints and None not in waypoints else None
+        if spec.kind is Kind.POSITION:
+            return self.position(element, objects, params)
+        self.attributes(element, ())
+        self.no_children(element)
+        text = (element.text or "").strip()
+        if spec.kind is Kind.MOVEMENT:
+            return self.enum(element, text, Movement, {}, "movement")
+        if spec.kind is Kind.PRESHAPE:
+            return self.enum(element, text, Preshape, PRESHAPE_ALIASES, "hand shape")
+        if spec.kind is Kind.VECTOR:
+            return self.vector(element, spec)
+        try:
+            return check_scalar(spec, text)
+        except ParameterError as exc:
+            self.fail(element, str(exc))
+            return None
+
+    def enum(self, element, text: str, enum: type, aliases, what: str):
+        if text in aliases:
+            return aliases[text]
+        try:
+            return enum(text)
+        except ValueError:
+            self.fail(element, choices(text, [e.value for e in enum] + list(aliases), what))
+            return None
+
+    def transition(self, element, names: set[str]) -> Transition | None:
+        attrs = self.attributes(element, ("origin", "destination"))
+        ok = True
+        for end in ("origin", "destination"):
+            if attrs[end] and attrs[end] not in names:
+                self.fail(element, f"{end}: " + choices(attrs[end], sorted(names), "state"))
+                ok = False
+        events = []
+        for child in element:
+            self.attributes(child, ())
+            try:
+                event = Event(_tag(child))
+            except ValueError:
+                self.fail(child, choices(_tag(child), [e.value for e in Event], "event"))
+                ok = False
+                continue
+            if event in events:
+                self.fail(child, f"event '{event}' listed twice")
+            events.append(event)
+            self.no_children(child)
+        if not len(element):
+            self.fail(element, "a transition lists at least one event, e.g. <success/>")
+            ok = False
+        if not (ok and attrs["origin"] and attrs["destination"]):
+            return None
+        return Transition(
+            attrs["origin"], attrs["destination"], tuple(events), element.sourceline or 0
+        )
+
+
+def _build(root: etree._Element, reader: _Reader) -> ASM | None:
+    if _tag(root) != "statemachine" or root.tag != "statemachine":
+        reader.fail(root, f"the root element must be <statemachine>, not <{root.tag}>")
+        return None
+    attrs = reader.attributes(root, ("name",))
+    sections = ("parameters", "environment", "state", "transition")
+    children = reader.only_children(root, sections)
+    params: list[ParameterDecl] = []
+    items: list[EnvItem] = []
+    for tag in ("parameters", "environment"):
+        found = [c for c in children if _tag(c) == tag]
+        for extra in found[1:]:
+            reader.fail(extra, f"<{tag}> given more than once")
+        if found:
+            if tag == "parameters":
+                params = reader.parameters(found[0])
+            else:
+                items = reader.environment(found[0])
+    objects = {i.name for i in items}
+    param_names = {p.name for p in params}
+    states: list[State] = []
+    for element in (c for c in children if _tag(c) == "state"):
+        state = reader.state(element, objects, param_names)
+        if state is None:
+            continue
+        if any(s.name == state.name for s in states):
+            reader.fail(element, f"duplicate state name '{state.name}'")
+            continue
+        states.append(state)
+    if not states and not any(_tag(c) == "state" for c in children):
+        reader.fail(root, "a statemachine needs at least one <state>")
+    # Names of states that failed to read still count, so one mistake is reported once.
+    names = {c.get("name") for c in children if _tag(c) == "state" and c.get("name")}
+    transitions = [reader.transition(c, names) for c in children if _tag(c) == "transition"]
+    terminal = {s.name for s in states if s.terminal}
+    for transition in transitions:
+        if transition is not None and transition.origin in terminal:
+            reader.fail(
+                _at(root, transition.line),
+                f"'{transition.origin}' is a terminal state and cannot have outgoing transitions",
+            )
+    if not attrs["name"]:
+        return None
+    return ASM(
+        attrs["name"],
+        tuple(states),
+        tuple(t for t in transitions if t is not None),
+        tuple(params),
+        tuple(items),
+    )
+
+
+def _at(root: etree._Element, line: int) -> etree._Element:
+    for element in root.iter("transition"):
+        if element.sourceline == line:
+            return element
+    return root
+
+
+def _first_line(problems: list[ASMError]) -> list[ASMError]:
+    return sorted(problems, key=lambda p: p.line)
+
+
+def parse_asm(source: str | bytes | os.PathLike, *, validate: Callable | None = None) -> ASM:
+    """Read an ASM from a path, or from XML text (``str`` starting with ``<``, or ``bytes``).
+
+    Raises:
+        ASMError: with ``file``, ``line``, ``element`` of the first problem and every problem
+            found in ``.problems``.
+    """
+    data, file = _read_source(source)
+    try:
+        root = _safe_tree(data)
+        reader = _Reader()
+        asm = _build(root, reader)
+        if not reader.problems:
+            from mp_gym.asm.schema import schema_problems
+
+            reader.problems.extend(schema_problems(root))
+        if not reader.problems and asm is not None:
+            from mp_gym.asm.graph import graph_problems
+
+            reader.problems.extend(graph_problems(asm))
+        if reader.problems:
+            problems = _first_line(reader.problems)
+            problems[0].problems = problems
+            raise problems[0]
+    except ASMError as exc:
+        raise exc.with_file(file) from None
+    assert asm is not None
+    return ASM(asm.name, asm.states, asm.transitions, asm.parameters, asm.environment, file)

@@ -1,0 +1,54 @@
+import subprocess
+import sys
+
+import pytest
+
+from mp_gym.cli import main
+from mp_gym.paths import library_asms
+
+
+@pytest.mark.parametrize("path", library_asms(), ids=lambda p: p.name)
+def test_check_library(path, capsys):
+    assert main(["check", str(path)]) == 0
+    assert "ok" in capsys.readouterr().out
+
+
+def test_check_invalid_prints_file_line_element_reason(tmp_path, capsys):
+    bad = tmp_path / "bad.xml"
+    bad.write_text('<statemachine name="t">\n<state name="a" type="grap"/>\n</statemachine>')
+    assert main(["check", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{bad}:2: state: unknown state type 'grap'")
+    assert "Traceback" not in err
+
+
+def test_check_missing_file_and_unknown_embodiment(tmp_path, capsys):
+    assert main(["check", str(tmp_path / "none.xml")]) == 2
+    assert "cannot read the file" in capsys.readouterr().err
+    assert main(["check", str(library_asms()[0]), "--embodiment", "r2d2"]) == 2
+    assert "unknown embodiment 'r2d2'" in capsys.readouterr().err
+
+
+def test_list_names_the_vocabulary(capsys):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    for word in (
+        "move",
+        "slide",
+        "grasp_stable",
+        "hardware_failure",
+        "tombatossals",
+        "melfa",
+        "grasp_lift.xml",
+    ):
+        assert word in out
+
+
+def test_console_script_never_prints_a_traceback(tmp_path):
+    bad = tmp_path / "bad.xml"
+    bad.write_bytes(b'<!DOCTYPE x [<!ENTITY a "b">]><statemachine name="&a;"/>')
+    result = subprocess.run(
+        [sys.executable, "-m", "mp_gym.cli", "check", str(bad)], capture_output=True, text=True
+    )
+    assert result.returncode == 2
+    assert result.stderr.startswith(f"{bad}:1:") and "Traceback" not in result.stderr

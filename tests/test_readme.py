@@ -1,0 +1,14 @@
+"""The README opens with the two set-up commands; CI runs the second one."""
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_readme_opens_with_two_commands_and_ci_runs_the_test_one():
+    lines = (ROOT / "README.md").read_text().splitlines()
+    start = lines.index("```bash")
+    main_job, test_cmd = lines[start + 1], lines[start + 2]
+    assert lines[start + 3] == "```"
+    assert main_job.startswith("bash setup.sh && ") and test_cmd.startswith("bash setup.sh && ")
+    assert test_cmd in (ROOT / ".ci" / "run").read_text().splitlines()
