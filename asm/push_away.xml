@@ -7,17 +7,17 @@
     </object>
   </environment>
   <state name="approach" type="move">
-    <path><position object="blocker" offset="-0.09 0 0.15"/></path>
+    <path><position object="blocker" offset="-0.13 0 0.15"/></path>
     <movement>free</movement>
     <hand_shape>parallel</hand_shape>
   </state>
   <state name="descend" type="move">
-    <path><position object="blocker" offset="-0.09 0 0.0"/></path>
+    <path><position object="blocker" offset="-0.13 0 0.025"/></path>
     <movement>guarded</movement>
     <force_threshold>15</force_threshold>
   </state>
   <state name="push_object" type="push">
-    <path><position object="blocker" offset="0.07 0 0.0"/></path>
+    <path><position object="blocker" offset="0.07 0 0.025"/></path>
     <movement>guarded</movement>
     <max_speed>0.08</max_speed>
   </state>

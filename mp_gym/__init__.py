@@ -20,6 +20,11 @@ from mp_gym.vocabulary import PRIMITIVES, Event, Movement, Preshape, Primitive
 
 __version__ = "0.1.0"
 
+# Registers BoxEmpty-*, GraspRobustness-*, PushPick-* (string entry points: no MuJoCo import yet).
+from mp_gym.envs.registration import register_envs as _register_envs
+
+_register_envs()
+
 __all__ = [
     "ASM",
     "PRIMITIVES",

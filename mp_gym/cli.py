@@ -8,12 +8,13 @@ Exit codes: 0 success (valid file, success state reached), 1 a failure state was
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
 from mp_gym.errors import ASMError, MpGymError
 
-EXIT_OK, EXIT_FAILURE, EXIT_INVALID = 0, 1, 2
+EXIT_OK, EXIT_FAILURE, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 def _print_error(exc: MpGymError) -> None:
@@ -63,6 +64,61 @@ def _cmd_list(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _parse_set(values: list[str]) -> dict[str, tuple[float, float, float]]:
+    from mp_gym.errors import BindingError
+
+    bindings = {}
+    for item in values:
+        name, sep, value = item.partition("=")
+        try:
+            xyz = tuple(float(v) for v in value.split(","))
+        except ValueError:
+            xyz = ()
+        if not sep or not name or len(xyz) != 3:
+            raise BindingError(
+                f"--set {item!r}: expected PARAM=x,y,z (metres), e.g. --set place=0.0,0.14,0.0"
+            )
+        bindings[name] = xyz
+    return bindings
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from mp_gym.rollout import run_asm
+
+    trace = run_asm(
+        args.file,
+        args.embodiment,
+        scene=args.scene,
+        seed=args.seed,
+        bindings=_parse_set(args.set),
+        video=args.video,
+    )
+    if args.json:
+        print(trace.to_json())
+    if trace.outcome == "error":
+        if not args.json:
+            print(
+                f"{args.file}: {trace.error['kind']} error: {trace.error['message']}",
+                file=sys.stderr,
+            )
+        return EXIT_INVALID
+    if not args.json:
+        for step in trace.steps:
+            print(
+                f"{step.state:<16} {step.type:<10} {step.controller:<28} "
+                f"-> {step.event!s:<16} {step.sim_time:6.2f} s {step.physics_steps:6d} steps"
+                + (f"  ({step.detail})" if step.detail else "")
+            )
+        print(
+            f"{trace.outcome}: {trace.asm} on {trace.embodiment} reached "
+            f"'{trace.final_state}' in {sum(s.sim_time for s in trace.steps):.2f} s simulated, "
+            f"{trace.wall_time:.2f} s wall"
+        )
+        if args.video:
+            print(f"video written to {args.video}")
+    return EXIT_OK if trace.outcome == "success" else EXIT_FAILURE
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="mp-gym",
@@ -75,6 +131,24 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("file", metavar="FILE")
     check.add_argument("--embodiment", metavar="NAME", help="also translate it for NAME")
     check.set_defaults(func=_cmd_check)
+
+    run = sub.add_parser("run", help="execute an ASM on an embodiment in physics")
+    run.add_argument("file", metavar="FILE")
+    run.add_argument("--embodiment", metavar="NAME", required=True, help="tombatossals or melfa")
+    run.add_argument(
+        "--scene", metavar="NAME", help="a registered task scene instead of the ASM's <environment>"
+    )
+    run.add_argument("--seed", type=int, default=0, metavar="N")
+    run.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="PARAM=x,y,z",
+        help="bind a run-time parameter (repeatable)",
+    )
+    run.add_argument("--json", action="store_true", help="print the trace as JSON")
+    run.add_argument("--video", metavar="OUT.mp4", help="write an offscreen video")
+    run.set_defaults(func=_cmd_run)
 
     listing = sub.add_parser("list", help="primitives, events, embodiments, env IDs, ASMs")
     listing.set_defaults(func=_cmd_list)
@@ -91,6 +165,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("mp-gym: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug, not bad input: say so without a traceback
+        if os.environ.get("MP_GYM_DEBUG"):
+            raise
+        print(
+            f"mp-gym: internal error: {type(exc).__name__}: {exc} (set MP_GYM_DEBUG=1 for "
+            "the traceback, and please report it)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

@@ -128,6 +128,7 @@ class Trace:
     steps: list[TraceStep] = field(default_factory=list)
     error: dict | None = None
     final_state: str | None = None
+    wall_time: float = 0.0
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -1,0 +1,176 @@
+"""What every reactive controller shares: a start, a tick per control period, an end.
+
+Controllers see MuJoCo only through the robot interfaces (:mod:`mp_gym.robot`). A controller
+reports ``completed`` when it reached its goal and ``fault`` (a sentence) when it cannot go on;
+the factory's conditions turn those into the abstract events ``success`` and ``hardware_failure``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mp_gym.robot.arm import orientation_error
+
+#: Hand frame: z is the approach direction (out of the palm), x the fingers' opposition axis.
+DOWN = np.array([0.0, 0.0, -1.0])
+
+
+def hand_rotation(approach, yaw_deg: float | None, current: np.ndarray) -> np.ndarray:
+    """Rotation (world, 3x3) of a hand pointing along ``approach`` (hand z).
+
+    ``yaw_deg`` turns the hand about its approach axis from the world-x reference; ``None``
+    keeps the current hand x axis (projected), so a motion without a yaw does not spin the hand.
+    """
+    z = np.asarray(approach if approach is not None else DOWN, dtype=float)
+    z = z / np.linalg.norm(z)
+    if yaw_deg is None:
+        ref = current[:, 0]
+    else:
+        ref = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = ref - np.dot(ref, z) * z
+    if np.linalg.norm(x) < 1e-6:  # current x along the approach: any perpendicular will do
+        x = np.cross(z, [0.0, 1.0, 0.0] if abs(z[1]) < 0.9 else [1.0, 0.0, 0.0])
+    x /= np.linalg.norm(x)
+    if yaw_deg is not None:
+        angle = math.radians(yaw_deg)
+        x = math.cos(angle) * x + math.sin(angle) * np.cross(z, x)
+    return np.column_stack((x, np.cross(z, x), z))
+
+
+class Controller:
+    """Base of the reactive controllers: ``name`` is what traces report (``<robot>.<controller>``).
+
+    Subclasses implement :meth:`start` and :meth:`tick`; :meth:`end` holds the arm.
+    ``phase`` names the sub-controller now acting (recorded in timelines).
+    """
+
+    kind = "controller"
+
+    def __init__(self, robot) -> None:
+        self.robot = robot
+        self.name = f"{robot.spec.name}.{self.kind}" if robot is not None else self.kind
+        self.completed = False
+        self.fault: str | None = None
+        self.phase = ""
+        self._twist = np.zeros(6)
+
+    def start(self) -> None:
+        """Begin from the robot's present state."""
+
+    def tick(self) -> None:
+        """Set the commands for the next control period."""
+
+    def end(self) -> None:
+        self.robot.arm.stop()
+
+    # -- helpers ---------------------------------------------------------------------------------
+
+    def finish(self) -> None:
+        self.completed = True
+        self.robot.arm.stop()
+
+    def give_up(self, reason: str) -> None:
+        self.fault = reason
+        self.robot.arm.stop()
+
+    def servo_to(
+        self,
+        pos_target: np.ndarray,
+        rot_target: np.ndarray | None,
+        max_speed: float,
+        *,
+        gain: float = 5.0,
+        rot_gain: float = 4.0,
+        max_rot_speed: float = 1.5,
+        extra: np.ndarray | None = None,
+    ) -> tuple[float, float]:
+        """Command a twist towards the pose target (Eq. 3: v = x_target - x, bounded).
+
+        A proportional law on the position error moves the tool centre point on a straight line;
+        ``extra`` (world linear velocity) is added, e.g. an obstacle's repulsion.
+        Returns the position error (m) and the orientation error (rad).
+        """
+        pos, rot = self.robot.arm.tcp_pose()
+        twist = self._twist
+        np.subtract(pos_target, pos, out=twist[:3])
+        dist = float(np.linalg.norm(twist[:3]))
+        twist[:3] *= gain
+        if extra is not None:
+            twist[:3] += extra
+        speed = float(np.linalg.norm(twist[:3]))
+        if speed > max_speed:
+            twist[:3] *= max_speed / speed
+        ang = 0.0
+        if rot_target is not None:
+            twist[3:] = orientation_error(rot, rot_target)
+            ang = float(np.linalg.norm(twist[3:]))
+            twist[3:] *= rot_gain
+            if ang * rot_gain > max_rot_speed:
+                twist[3:] *= max_rot_speed / (ang * rot_gain)
+        else:
+            twist[3:] = 0.0
+        self.robot.arm.set_twist(twist, "world")
+        return dist, ang
+
+    def move_along(self, direction_world: np.ndarray, speed: float) -> None:
+        """Command a pure translation along a world direction (orientation held)."""
+        twist = self._twist
+        twist[:3] = direction_world
+        twist[:3] *= speed
+        twist[3:] = 0.0
+        self.robot.arm.set_twist(twist, "world")
+
+
+class ForceWatch:
+    """The wrist force relative to its value at the start (the hand's and a held object's weight
+    are tared away, as the wrist reads them even with gravity compensation)."""
+
+    def __init__(self, robot) -> None:
+        self.robot = robot
+        self.available = "wrist_ft" in robot.capabilities
+        self.tare = np.zeros(6)
+        self.value = np.zeros(6)
+
+    def reset(self) -> None:
+        if self.available:
+            self.tare[:] = self.robot.sensors.wrench("hand")
+
+    def read(self) -> np.ndarray:
+        """The tared wrench (6,) in the hand frame: force N, torque Nm."""
+        if self.available:
+            np.subtract(self.robot.sensors.wrench("hand"), self.tare, out=self.value)
+        return self.value
+
+    def force(self) -> float:
+        return float(np.linalg.norm(self.read()[:3])) if self.available else 0.0
+
+
+class BlockWatch:
+    """Proprioceptive contact: the tool centre point stops although a motion is commanded.
+
+    Embodiments without a wrist F/T sensor (Melfa) detect contact this way, from the arm's joint
+    encoders through the forward kinematics.
+    """
+
+    def __init__(self, robot, *, ticks: int = 6, ratio: float = 0.25) -> None:
+        self.robot = robot
+        self.ticks = ticks
+        self.ratio = ratio
+        self._last = np.zeros(3)
+        self._count = 0
+
+    def reset(self) -> None:
+        self._last[:] = self.robot.arm.tcp_pose()[0]
+        self._count = 0
+
+    def blocked(self, commanded_speed: float) -> bool:
+        """True once the tcp has moved less than ``ratio`` of the commanded distance for
+        ``ticks`` control periods in a row."""
+        pos = self.robot.arm.tcp_pose()[0]
+        moved = float(np.linalg.norm(pos - self._last))
+        self._last[:] = pos
+        expected = commanded_speed * self.robot.control_period
+        self._count = self._count + 1 if moved < self.ratio * expected else 0
+        return self._count >= self.ticks

@@ -1,0 +1,85 @@
+"""Melfa (paper Sec. 5): Mitsubishi Melfa RV-3SB-like 6-DOF arm with a Weiss WRT-102 / Schunk
+PG70-like parallel-jaw gripper with tactile jaws; no wrist F/T in its primitives, no slide.
+
+The model is ``envs/assets/melfa/scene.xml``; see its README for the dimensions.
+"""
+
+from __future__ import annotations
+
+from mp_gym.controllers.grasp import ParallelGrasp
+from mp_gym.embodiments.base import (
+    BaseFactory,
+    build_place,
+    build_release,
+    build_transport,
+    grasp_kwargs,
+)
+from mp_gym.robot.spec import FingerSpec, RobotSpec
+from mp_gym.vocabulary import Primitive
+
+_OPEN = 0.042  # per-jaw opening (m) of the jaw servo: 88 mm between the pads
+_CLOSED = 0.0  # the closed stop: pads 4 mm apart
+
+
+def _jaw(side: str) -> FingerSpec:
+    # touch sites: a 2 (across) x 3 (along the jaw, base to tip) grid over the pad
+    return FingerSpec(
+        name=side,
+        actuator="hand_act_jaws",
+        joints=(f"hand_jaw_{side}",),
+        touch_sensors=tuple(f"touch_{side}_{i}" for i in range(6)),
+    )
+
+
+SPEC = RobotSpec(
+    name="melfa",
+    scene_xml="melfa/scene.xml",
+    arm_joints=tuple(f"arm_joint{i}" for i in range(1, 7)),
+    arm_actuators=tuple(f"arm_act{i}" for i in range(1, 7)),
+    tcp_site="tcp",
+    wrist_site="wrist",
+    force_sensor=None,
+    torque_sensor=None,
+    fingers=(_jaw("left"), _jaw("right")),
+    hand_kind="parallel_jaw",
+    # a parallel jaw has one grasp: every preshape opens it (the pregrasp size narrows it),
+    # except the hook, for which the closed jaws are the closest shape
+    preshapes={
+        "open": {"hand_act_jaws": _OPEN},
+        "parallel": {"hand_act_jaws": _OPEN},
+        "pinch": {"hand_act_jaws": _OPEN},
+        "cylindrical": {"hand_act_jaws": _OPEN},
+        "spherical": {"hand_act_jaws": _OPEN},
+        "hook": {"hand_act_jaws": _CLOSED},
+    },
+    depth_camera=None,
+    capabilities=frozenset({"tactile", "parallel_jaw"}),
+    home_key="home",
+)
+
+
+# -- the factory: Table 5 of the paper ------------------------------------------------------------
+
+
+class Factory(BaseFactory):
+    """Melfa's factory (Table 5): grasp with tactile force adaptation only; the same Cartesian
+    controllers for move, push and transport; place as a guarded descent read from the arm's
+    proprioception (no wrist F/T in its primitives); release. No slide."""
+
+    embodiment = SPEC.name
+    capabilities = SPEC.capabilities
+    sides = (("left",), ("right",))
+
+    def table(self):
+        return {
+            Primitive.MOVE: ("move", lambda s: build_transport(self.robot, s, "move")),
+            Primitive.PUSH: ("move", lambda s: build_transport(self.robot, s, "move")),
+            Primitive.TRANSPORT: ("transport",
+                                  lambda s: build_transport(self.robot, s, "transport")),
+            Primitive.PLACE: ("place", lambda s: build_place(self.robot, s)),
+            Primitive.GRASP: ("grasp", self._grasp),
+            Primitive.RELEASE: ("release", lambda s: build_release(self.robot, s)),
+        }
+
+    def _grasp(self, state):
+        return ParallelGrasp(self.robot, **grasp_kwargs(state, default_preshape="parallel"))

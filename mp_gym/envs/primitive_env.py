@@ -1,0 +1,297 @@
+"""The base of every mp-gym environment: one ``step`` is one primitive executed in physics.
+
+``step(action)`` turns the action into a one-state ASM (the primitive with its parameters, a
+success and a failure state), translates it through the same translator and factory that
+``mp-gym run`` uses, and runs the reactive controller until its abstract event ends it: the
+controller completes (``success``) or an interrupting event fires (``grasp_lost`` while holding,
+``timeout``, ``hardware_failure``).
+
+A task subclass writes only what is its own (as Gymnasium's MuJoCo envs do): the world it needs,
+the reset sampling, the reward terms and the termination.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from mp_gym.asm.model import ASM, State, Transition
+from mp_gym.envs.spaces import action_state, decode_action, primitive_action_space
+from mp_gym.errors import MpGymError, UnknownNameError, choices
+from mp_gym.execution import Budget, run_fsm
+from mp_gym.translation import translate
+from mp_gym.vocabulary import Event, Primitive
+
+OBSERVATION_MODES = ("state", "blind", "depth")
+EVENTS = tuple(Event)
+#: Primitives after which a held object is expected in the hand.
+_HOLDING = (Primitive.TRANSPORT, Primitive.PLACE, Primitive.MOVE, Primitive.PUSH)
+
+
+class PrimitiveEnv(gym.Env):
+    """Base environment over one embodiment. See the task classes for their specs.
+
+    Args:
+        embodiment: ``"tombatossals"`` or ``"melfa"``.
+        observation_mode: ``"state"`` (proprioception, F/T, tactile, last event, object poses),
+            ``"blind"`` (no object poses), ``"depth"`` (blind + the depth image).
+        render_mode: ``"rgb_array"`` or ``"human"``.
+        control_period: seconds per controller tick (a multiple of the 2 ms physics step).
+        grasp_controller: Tombatossals only: ``"robust"`` (Sec. 4.1) or ``"naive"`` (Sec. 5.1).
+        primitive_cost: reward subtracted per primitive.
+        width, height: rendered frame size; depth_shape: (H, W) of the depth observation.
+    """
+
+    metadata: ClassVar[dict] = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
+
+    def __init__(
+        self,
+        embodiment: str = "tombatossals",
+        *,
+        observation_mode: str = "state",
+        render_mode: str | None = None,
+        control_period: float = 0.01,
+        grasp_controller: str = "robust",
+        primitive_cost: float = 0.01,
+        width: int = 480,
+        height: int = 360,
+    ) -> None:
+        from mp_gym import embodiments
+        from mp_gym.rollout import make_session
+
+        if observation_mode not in OBSERVATION_MODES:
+            raise UnknownNameError(choices(observation_mode, OBSERVATION_MODES, "observation mode"))
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise UnknownNameError(
+                choices(render_mode, self.metadata["render_modes"], "render mode")
+            )
+        self._init_kwargs = dict(
+            embodiment=embodiment,
+            observation_mode=observation_mode,
+            render_mode=render_mode,
+            control_period=control_period,
+            grasp_controller=grasp_controller,
+            primitive_cost=primitive_cost,
+            width=width,
+            height=height,
+        )
+        self.embodiment = embodiment
+        module = embodiments.module(embodiment)
+        options = {"grasp_controller": grasp_controller} if embodiment == "tombatossals" else {}
+        self.observation_mode = observation_mode
+        self.render_mode = render_mode
+        self.primitive_cost = float(primitive_cost)
+        self._width, self._height = width, height
+        world = self._world()
+        self.session = make_session(
+            embodiment, control_period=control_period, factory_options=options, **world
+        )
+        self.model, self.data = self.session.model, self.session.data
+        self.robot, self.plant = self.session.robot, self.session.plant
+        self.world = self.session.info
+        self.factory = self.session.factory()
+        self._supported = self.factory.supported()
+        self._home = module.SPEC.home_key
+        self._initial_state = None  # the home keyframe, captured after the first reset
+        self.action_space = primitive_action_space()
+        self.observation_space = self._observation_space()
+        self._last_event: Event | None = None
+        self._renderer = None
+        self._viewer = None
+
+    # -- task hooks --------------------------------------------------------------------------------
+
+    def _world(self) -> dict:
+        """Keyword arguments of :func:`mp_gym.rollout.make_session`: objects, box, tray."""
+        return {}
+
+    def _sample_task(self) -> None:
+        """Sample the task at reset (object poses); ``self.np_random`` is seeded."""
+
+    def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
+        return {"primitive_cost": -self.primitive_cost}
+
+    def _terminated(self) -> bool:
+        return False
+
+    def _task_info(self) -> dict[str, Any]:
+        return {}
+
+    # -- observations ----------------------------------------------------------------------------
+
+    def _object_names(self) -> list[str]:
+        return list(self.world.objects)
+
+    def _proprio_size(self) -> int:
+        nf = len(self.robot.spec.fingers)
+        nq = len(self.robot.spec.arm_joints)
+        # tcp pos, hand x and z axes, arm joints, finger forces, aperture, wrench,
+        # last event (one-hot, + none), grasp stable, time
+        return 3 + 6 + nq + nf + 1 + 6 + (len(EVENTS) + 1) + 1 + 1
+
+    def _observation_space(self) -> spaces.Space:
+        n = self._proprio_size()
+        if self.observation_mode == "state":
+            n += 7 * len(self._object_names())
+        box = spaces.Box(-np.inf, np.inf, (n,), np.float64)
+        if self.observation_mode != "depth":
+            return box
+        if not self.robot.sensors.has_depth:
+            raise UnknownNameError(
+                f"observation_mode='depth' needs a depth camera; "
+                f"{self.embodiment} has none; valid here: state, blind"
+            )
+        h, w = self.robot.sensors.depth_image().shape
+        return spaces.Dict({"proprio": box, "depth": spaces.Box(0.0, 10.0, (h, w), np.float32)})
+
+    def _proprio(self) -> np.ndarray:
+        robot = self.robot
+        pos, rot = robot.arm.tcp_pose()
+        forces = robot.hand.finger_forces()
+        event = np.zeros(len(EVENTS) + 1)
+        event[EVENTS.index(self._last_event) if self._last_event else len(EVENTS)] = 1.0
+        return np.concatenate(
+            [
+                pos,
+                rot[:, 0],
+                rot[:, 2],
+                robot.arm.joint_positions(),
+                [forces[f.name] for f in robot.spec.fingers],
+                [robot.hand.aperture()],
+                robot.sensors.wrench("hand"),
+                event,
+                [float(self.factory.detector.stable())],
+                [self.data.time],
+            ]
+        )
+
+    def _get_obs(self):
+        proprio = self._proprio()
+        if self.observation_mode == "state":
+            poses = [
+                np.concatenate(self.world.object_pose(self.data, n)) for n in self._object_names()
+            ]
+            return np.concatenate([proprio, *poses]) if poses else proprio
+        if self.observation_mode == "blind":
+            return proprio
+        return {"proprio": proprio, "depth": self.robot.sensors.depth_image().astype(np.float32)}
+
+    # -- gymnasium API ---------------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        import mujoco
+
+        key = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, self._home)
+        mujoco.mj_resetDataKeyframe(self.model, self.data, key)
+        self.robot.sensors.rng = self.np_random
+        self.robot.rng = self.np_random
+        self._sample_task()
+        mujoco.mj_forward(self.model, self.data)
+        self.robot.reset()
+        self.plant.reset()
+        self._last_event = None
+        info = {"event": None, "primitive": None, **self._task_info()}
+        return self._get_obs(), info
+
+    def action_masks(self) -> np.ndarray:
+        """Which primitives this embodiment can execute (sb3-contrib MaskablePPO)."""
+        return np.array([p in self._supported for p in Primitive], dtype=bool)
+
+    def _one_state_asm(self, state: State, holding: bool) -> ASM:
+        transitions = [Transition("action", "done", (Event.SUCCESS,))]
+        if holding:
+            transitions.append(Transition("action", "failed", (Event.GRASP_LOST,)))
+        return ASM(
+            "env_step",
+            (state, State("done", "success"), State("failed", "failure")),
+            tuple(transitions),
+        )
+
+    def step(self, action):
+        primitive, params = decode_action(action, self.action_space)
+        holding = primitive in _HOLDING and self.factory.detector.stable()
+        asm = self._one_state_asm(action_state(primitive, params), holding)
+        detail = ""
+        try:
+            fsm = translate(asm, self.factory)
+        except MpGymError as exc:  # e.g. slide on Melfa: no physics, a failure event
+            fsm, detail = None, str(exc)
+        if fsm is None:
+            step = None
+            event, events, controller, steps, sim_time = Event.HARDWARE_FAILURE, [], "", 0, 0.0
+        else:
+            trace = run_fsm(fsm, self.plant, budget=Budget(max_visits=2))
+            step = trace.steps[0]
+            event = Event(step.event) if step.event else Event.HARDWARE_FAILURE
+            events, controller = step.events, step.controller
+            steps, sim_time, detail = step.physics_steps, step.sim_time, step.detail
+        self._last_event = event
+        terms = self._reward_terms(step, primitive)
+        reward = float(sum(terms.values()))
+        info = {
+            "event": event.value,
+            "events": events,
+            "primitive": primitive.value,
+            "controller": controller,
+            "physics_steps": steps,
+            "sim_time": sim_time,
+            "trace": step.__dict__ if step is not None else None,
+            "detail": detail,
+            "reward_terms": terms,
+            **self._task_info(),
+        }
+        if self.render_mode == "human":
+            self.render()
+        return self._get_obs(), reward, self._terminated(), False, info
+
+    def render(self):
+        if self.render_mode == "rgb_array":
+            import mujoco
+
+            if self._renderer is None:
+                self._renderer = mujoco.Renderer(self.model, self._height, self._width)
+            self._renderer.update_scene(self.data)
+            return self._renderer.render().copy()
+        if self.render_mode == "human":
+            import mujoco.viewer
+
+            if self._viewer is None:
+                self._viewer = mujoco.viewer.launch_passive(self.model, self.data)
+            self._viewer.sync()
+        return None
+
+    def close(self):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+
+    # -- pickling: rebuild from the constructor's arguments, then restore the physics state --------
+
+    def __getstate__(self):
+        import mujoco
+
+        size = mujoco.mj_stateSize(self.model, mujoco.mjtState.mjSTATE_INTEGRATION)
+        state = np.empty(size)
+        mujoco.mj_getState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        return {"kwargs": self._task_kwargs(), "physics": state, "rng": self._np_random}
+
+    def __setstate__(self, saved):
+        import mujoco
+
+        self.__init__(**saved["kwargs"])
+        mujoco.mj_setState(
+            self.model, self.data, saved["physics"], mujoco.mjtState.mjSTATE_INTEGRATION
+        )
+        mujoco.mj_forward(self.model, self.data)
+        self.robot.reset()
+        self._np_random = saved["rng"]
+
+    def _task_kwargs(self) -> dict:
+        return dict(self._init_kwargs)

@@ -1,0 +1,138 @@
+"""The primitive action space: one abstract primitive with its parameters, as a gymnasium Dict.
+
+=============  ==========================  ==================================================
+key            space                       meaning
+=============  ==========================  ==================================================
+primitive      Discrete(7)                 move, transport, place, push, slide, grasp, release
+position       Box(-1, 1, (3,), float32)   target of the tool centre point, normalised to the
+                                           workspace (x, y, z) = WORKSPACE_LOW .. WORKSPACE_HIGH
+yaw            Box(-1, 1, (1,), float32)   hand rotation about the approach axis, -90 .. 90 deg
+tilt           Box(-1, 1, (2,), float32)   approach direction: the top-down approach turned
+                                           about world x then y, -30 .. 30 deg each
+movement       Discrete(3)                 free, guarded, constrained
+preshape       Discrete(5)                 open, parallel, cylindrical, spherical, hook
+=============  ==========================  ==================================================
+
+Which keys a primitive reads follows from its declaration in :data:`mp_gym.vocabulary.PRIMITIVES`:
+``position`` is the path of move / transport / place / push / slide, ``movement`` their motion type,
+``tilt`` their approach direction,
+``preshape`` the hand shape of move and grasp; the rest is ignored for that primitive. Out-of-range
+values are clipped; non-finite values raise a ValueError before anything reaches MuJoCo.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+from gymnasium import spaces
+
+from mp_gym.asm.model import Position, State
+from mp_gym.vocabulary import PRIMITIVES, Kind, Movement, Preshape, Primitive
+
+PRIMITIVE_LIST = tuple(Primitive)
+MOVEMENT_LIST = tuple(Movement)
+PRESHAPE_LIST = tuple(Preshape)
+#: The table workspace (world frame, metres) the normalised position spans.
+WORKSPACE_LOW = np.array([-0.25, -0.20, 0.0])
+WORKSPACE_HIGH = np.array([0.25, 0.20, 0.35])
+MAX_YAW_DEG = 90.0
+MAX_TILT_DEG = 30.0
+
+
+def tilted_approach(tilt_x_deg: float, tilt_y_deg: float) -> tuple[float, float, float]:
+    """The top-down direction (0, 0, -1) turned about world x, then about world y."""
+    ax, ay = np.radians(tilt_x_deg), np.radians(tilt_y_deg)
+    v = np.array([0.0, np.sin(ax), -np.cos(ax)])  # about x
+    c, s = np.cos(ay), np.sin(ay)
+    v = np.array([v[0] * c + v[2] * s, v[1], -v[0] * s + v[2] * c])  # about y
+    return tuple(float(c) for c in v / np.linalg.norm(v))
+
+
+def primitive_action_space() -> spaces.Dict:
+    return spaces.Dict(
+        {
+            "primitive": spaces.Discrete(len(PRIMITIVE_LIST)),
+            "position": spaces.Box(-1.0, 1.0, (3,), np.float32),
+            "yaw": spaces.Box(-1.0, 1.0, (1,), np.float32),
+            "tilt": spaces.Box(-1.0, 1.0, (2,), np.float32),
+            "movement": spaces.Discrete(len(MOVEMENT_LIST)),
+            "preshape": spaces.Discrete(len(PRESHAPE_LIST)),
+        }
+    )
+
+
+def to_world(position: np.ndarray) -> np.ndarray:
+    """Normalised [-1, 1]^3 -> world coordinates of the workspace."""
+    return WORKSPACE_LOW + (np.clip(position, -1.0, 1.0) + 1.0) * 0.5 * (
+        WORKSPACE_HIGH - WORKSPACE_LOW
+    )
+
+
+def to_normalised(world: np.ndarray) -> np.ndarray:
+    """World coordinates -> normalised [-1, 1]^3 (the inverse of :func:`to_world`)."""
+    return (
+        2.0 * (np.asarray(world) - WORKSPACE_LOW) / (WORKSPACE_HIGH - WORKSPACE_LOW) - 1.0
+    ).astype(np.float32)
+
+
+def _discrete(action: Mapping, key: str, n: int, space) -> int:
+    value = action.get(key, 0)
+    array = np.asarray(value)
+    if array.size != 1 or not np.issubdtype(array.dtype, np.number) or not np.isfinite(array).all():
+        raise ValueError(
+            f"action[{key!r}] = {value!r}: expected an integer in [0, {n - 1}]; "
+            f"the action space is {space}"
+        )
+    return int(np.clip(int(array.reshape(())), 0, n - 1))
+
+
+def _box(action: Mapping, key: str, shape: tuple, space) -> np.ndarray:
+    value = action.get(key, np.zeros(shape, np.float32))
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"action[{key!r}] = {value!r}: expected {shape} floats; the action space is {space}"
+        ) from None
+    if array.shape != shape or not np.isfinite(array).all():
+        raise ValueError(
+            f"action[{key!r}] = {value!r}: expected {shape} finite floats in "
+            f"[-1, 1]; the action space is {space}"
+        )
+    return np.clip(array, -1.0, 1.0)
+
+
+def decode_action(action, space: spaces.Dict) -> tuple[Primitive, dict]:
+    """The primitive and its typed parameters (as in an ASM state) from a Dict action."""
+    if not isinstance(action, Mapping):
+        raise ValueError(
+            f"action {action!r}: expected a dict; the action space is {space} "
+            "(wrap the env in mp_gym.wrappers.FlattenPrimitiveAction for a Box)"
+        )
+    unknown = set(action) - set(space.spaces)
+    if unknown:
+        raise ValueError(f"action keys {sorted(unknown)} unknown; valid: {sorted(space.spaces)}")
+    primitive = PRIMITIVE_LIST[_discrete(action, "primitive", len(PRIMITIVE_LIST), space)]
+    position = to_world(_box(action, "position", (3,), space))
+    yaw = float(_box(action, "yaw", (1,), space)[0]) * MAX_YAW_DEG
+    tilt = _box(action, "tilt", (2,), space) * MAX_TILT_DEG
+    movement = MOVEMENT_LIST[_discrete(action, "movement", len(MOVEMENT_LIST), space)]
+    preshape = PRESHAPE_LIST[_discrete(action, "preshape", len(PRESHAPE_LIST), space)]
+    params: dict = {}
+    for spec in PRIMITIVES[primitive].params:
+        if spec.kind is Kind.PATH:
+            params[spec.name] = (Position(xyz=tuple(float(v) for v in position)),)
+        elif spec.kind is Kind.MOVEMENT:
+            params[spec.name] = movement
+        elif spec.kind is Kind.PRESHAPE:
+            params[spec.name] = preshape
+        elif spec.name == "yaw":
+            params[spec.name] = yaw
+        elif spec.name == "approach" and np.any(tilt != 0.0):
+            params[spec.name] = tilted_approach(float(tilt[0]), float(tilt[1]))
+    return primitive, params
+
+
+def action_state(primitive: Primitive, params: dict) -> State:
+    return State("action", primitive.value, params)

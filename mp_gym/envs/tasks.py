@@ -1,0 +1,323 @@
+"""The three tasks of the paper's Sec. 5 as Gymnasium environments, on either embodiment.
+
+Each is a :class:`~mp_gym.envs.primitive_env.PrimitiveEnv`: the action is one primitive with its
+parameters (see :mod:`mp_gym.envs.spaces`), one ``step`` one reactive controller rollout.
+
+Version history: v0, the initial release.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from mp_gym.envs.primitive_env import PrimitiveEnv
+from mp_gym.errors import UnknownNameError, choices
+from mp_gym.vocabulary import Event, Primitive
+
+#: The 10 household objects (``envs/assets/objects``), in the spirit of the paper's Fig. 10.
+HOUSEHOLD = (
+    "can",
+    "bottle",
+    "mug",
+    "ball",
+    "juice_box",
+    "speaker",
+    "weight",
+    "glass",
+    "sponge",
+    "marker",
+)
+
+
+def _check_objects(names) -> tuple[str, ...]:
+    for name in names:
+        if name not in HOUSEHOLD:
+            raise UnknownNameError(choices(name, HOUSEHOLD, "object"))
+    return tuple(names)
+
+
+def _at_rest(env: PrimitiveEnv, name: str) -> bool:
+    info = env.world.object(name)
+    return float(np.abs(env.data.qvel[info.qvel_adr : info.qvel_adr + 6]).max()) < 0.05
+
+
+class BoxEmptyEnv(PrimitiveEnv):
+    """Sec. 5.2: empty an open box of 5 unknown objects into the tray, one pick and place each.
+
+    ==========  ============================================================================
+    reward      +1 per object newly resting in the tray and out of the hand; -primitive_cost
+                per primitive (``info["reward_terms"]`` holds both; they sum to the reward)
+    terminated  no object is left in the box
+    truncated   by the registration's ``max_episode_steps`` (60)
+    ==========  ============================================================================
+
+    Args:
+        objects: the 5 objects (default: drawn from the 10 household objects with
+            ``object_seed``); the model is compiled once per env, so the set is fixed per env
+            and the poses are sampled at every reset.
+        object_seed: seed of that draw.
+        clearance: distance (m) of the sampled footprints from the box walls.
+        See :class:`PrimitiveEnv` for the rest.
+    """
+
+    def __init__(
+        self,
+        embodiment: str = "tombatossals",
+        *,
+        objects=None,
+        object_seed: int = 0,
+        clearance: float = 0.02,
+        **kwargs,
+    ) -> None:
+        if objects is None:
+            rng = np.random.default_rng(object_seed)
+            objects = tuple(rng.choice(HOUSEHOLD, size=5, replace=False).tolist())
+        self.object_kinds = _check_objects(objects)
+        self.clearance = float(clearance)
+        self._task = {
+            "objects": self.object_kinds,
+            "object_seed": object_seed,
+            "clearance": clearance,
+        }
+        self._delivered: set[str] = set()
+        super().__init__(embodiment, **kwargs)
+
+    def _world(self) -> dict:
+        from mp_gym.robot.world import ObjectPlacement
+
+        placements = [
+            ObjectPlacement(kind, (0.3 + 0.1 * i, 0.3)) for i, kind in enumerate(self.object_kinds)
+        ]
+        return {"objects": placements, "box": True, "tray": True}
+
+    def _sample_task(self) -> None:
+        from mp_gym.robot.world import place_objects_in_box
+
+        self._delivered = set()
+        place_objects_in_box(
+            self.model,
+            self.data,
+            self.world,
+            self._object_names(),
+            self.np_random,
+            clearance=self.clearance,
+        )
+
+    def in_box(self) -> list[str]:
+        box = self.world.box
+        return [
+            n
+            for n in self._object_names()
+            if box.contains(self.world.object_pose(self.data, n)[0], xy_only=True)
+        ]
+
+    def in_tray(self) -> list[str]:
+        tray = self.world.tray
+        return [
+            n
+            for n in self._object_names()
+            if tray.contains(self.world.object_pose(self.data, n)[0], xy_only=True)
+        ]
+
+    def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
+        terms = super()._reward_terms(step, primitive)
+        held = self.factory.detector.stable()
+        new = [
+            n for n in self.in_tray() if n not in self._delivered and not held and _at_rest(self, n)
+        ]
+        self._delivered.update(new)
+        terms["delivered"] = float(len(new))
+        return terms
+
+    def _terminated(self) -> bool:
+        return not self.in_box()
+
+    def _task_info(self) -> dict[str, Any]:
+        return {"in_box": len(self.in_box()), "delivered": len(self._delivered)}
+
+    def _task_kwargs(self) -> dict:
+        return {**super()._task_kwargs(), **self._task}
+
+
+class GraspRobustnessEnv(PrimitiveEnv):
+    """Sec. 5.1: grasp one household object from a vision estimate, lift it, hold it.
+
+    At reset the object stands at a random pose on the table; the approach is estimated from the
+    depth point cloud (table removed, clusters, centroid of the leftmost cluster, a top grasp
+    ``approach_height`` above its highest point) and, with ``approach_error=(metres, degrees)``,
+    perturbed uniformly per axis (the paper: 5 cm and 15 degrees). The estimate is in
+    ``info["approach"]`` and at the end of the observation (position 3, direction 3, yaw 1).
+
+    ==========  ============================================================================
+    reward      1 when, after a transport, the object is held stable at least
+                ``lift_height`` above the table (read from tactile and finger joints for the
+                stability, the height of the hand from the arm's kinematics); -primitive_cost
+    terminated  that success, or a grasp_lost
+    truncated   registration's ``max_episode_steps`` (8)
+    ==========  ============================================================================
+
+    Args:
+        object: which household object (default ``can``).
+        approach_error: ``None`` or (metres per axis, degrees per axis) of uniform error.
+        approach_height: metres of the estimated approach above the object's highest point.
+        lift_height: metres above the table that count as lifted.
+    """
+
+    def __init__(
+        self,
+        embodiment: str = "tombatossals",
+        *,
+        object: str = "can",
+        approach_error: tuple[float, float] | None = None,
+        approach_height: float = 0.06,
+        lift_height: float = 0.12,
+        **kwargs,
+    ) -> None:
+        self.object_kind = _check_objects([object])[0]
+        self.approach_error = tuple(approach_error) if approach_error else None
+        self.approach_height = float(approach_height)
+        self.lift_height = float(lift_height)
+        self._task = {
+            "object": object,
+            "approach_error": self.approach_error,
+            "approach_height": approach_height,
+            "lift_height": lift_height,
+        }
+        self.approach: dict[str, Any] = {}
+        self._success = False
+        self._lost = False
+        super().__init__(embodiment, **kwargs)
+
+    def _world(self) -> dict:
+        from mp_gym.robot.world import ObjectPlacement
+
+        return {"objects": [ObjectPlacement(self.object_kind, (0.0, 0.0))]}
+
+    def _proprio_size(self) -> int:
+        return super()._proprio_size() + 7
+
+    def _proprio(self) -> np.ndarray:
+        a = self.approach
+        extra = np.concatenate(
+            [a.get("position", np.zeros(3)), a.get("direction", np.zeros(3)), [a.get("yaw", 0.0)]]
+        )
+        return np.concatenate([super()._proprio(), extra])
+
+    def _sample_task(self) -> None:
+        from mp_gym.perception import estimate_top_grasp
+
+        rng = self.np_random
+        name = self._object_names()[0]
+        pos, _ = self.world.object_pose(self.data, name)
+        xy = rng.uniform(-0.06, 0.06, 2)
+        yaw = rng.uniform(-np.pi, np.pi)
+        quat_yaw = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
+        self.world.set_object_pose(self.data, name, (xy[0], xy[1], pos[2]), quat_yaw)
+        import mujoco
+
+        mujoco.mj_forward(self.model, self.data)
+        self._success = self._lost = False
+        self.approach = estimate_top_grasp(self, self.approach_height, self.approach_error, rng)
+
+    def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
+        terms = super()._reward_terms(step, primitive)
+        stable = self.factory.detector.stable()
+        lifted = self.robot.arm.tcp_pose()[0][2] >= self.lift_height
+        if step is not None and step.event == Event.GRASP_LOST.value:
+            self._lost = True
+        success = primitive is Primitive.TRANSPORT and stable and lifted and not self._success
+        self._success = self._success or success
+        terms["grasp"] = 1.0 if success else 0.0
+        return terms
+
+    def _terminated(self) -> bool:
+        return self._success or self._lost
+
+    def _task_info(self) -> dict[str, Any]:
+        return {
+            "approach": {k: np.asarray(v).tolist() for k, v in self.approach.items()},
+            "is_success": self._success,
+        }
+
+    def _task_kwargs(self) -> dict:
+        return {**super()._task_kwargs(), **self._task}
+
+
+class PushPickEnv(PrimitiveEnv):
+    """Sec. 5.3 (Fig. 18): a blocker stands right beside the target, so the hand cannot close
+    around the target; push the blocker away, then pick the target and place it in the tray.
+
+    ==========  ============================================================================
+    reward      +0.5 once the blocker is at least ``clear_distance`` from the target;
+                +1 once the target rests in the tray out of the hand; -primitive_cost
+    terminated  the target delivered
+    truncated   registration's ``max_episode_steps`` (20)
+    ==========  ============================================================================
+    """
+
+    def __init__(
+        self,
+        embodiment: str = "tombatossals",
+        *,
+        target: str = "can",
+        blocker: str = "juice_box",
+        clear_distance: float = 0.10,
+        **kwargs,
+    ) -> None:
+        self.target, self.blocker = _check_objects([target, blocker])
+        self.clear_distance = float(clear_distance)
+        self._task = {"target": target, "blocker": blocker, "clear_distance": clear_distance}
+        self._cleared = self._delivered = False
+        super().__init__(embodiment, **kwargs)
+
+    def _world(self) -> dict:
+        from mp_gym.robot.world import ObjectPlacement
+
+        return {
+            "objects": [
+                ObjectPlacement(self.target, (0.05, -0.04), name="target"),
+                ObjectPlacement(self.blocker, (0.05, -0.10), name="blocker"),
+            ],
+            "tray": True,
+        }
+
+    def _sample_task(self) -> None:
+        rng = self.np_random
+        target, _ = self.world.object_pose(self.data, "target")
+        blocker, bq = self.world.object_pose(self.data, "blocker")
+        x, y = rng.uniform(-0.04, 0.06), rng.uniform(-0.08, -0.02)
+        self.world.set_object_pose(self.data, "target", (x, y, target[2]))
+        gap = 0.5 * (self._footprint("target") + self._footprint("blocker")) + 0.008
+        self.world.set_object_pose(self.data, "blocker", (x, y - gap, blocker[2]), bq)
+        self._cleared = self._delivered = False
+
+    def _footprint(self, name: str) -> float:
+        info = self.world.object(name)
+        return float(info.extent_upper[1] - info.extent_lower[1])
+
+    def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
+        terms = super()._reward_terms(step, primitive)
+        target = self.world.object_pose(self.data, "target")[0]
+        blocker = self.world.object_pose(self.data, "blocker")[0]
+        cleared = float(np.linalg.norm((target - blocker)[:2])) >= self.clear_distance
+        terms["cleared"] = 0.5 if cleared and not self._cleared else 0.0
+        self._cleared = self._cleared or cleared
+        delivered = (
+            self.world.tray.contains(target, xy_only=True)
+            and _at_rest(self, "target")
+            and not self.factory.detector.stable()
+        )
+        terms["delivered"] = 1.0 if delivered and not self._delivered else 0.0
+        self._delivered = self._delivered or delivered
+        return terms
+
+    def _terminated(self) -> bool:
+        return self._delivered
+
+    def _task_info(self) -> dict[str, Any]:
+        return {"cleared": self._cleared, "is_success": self._delivered}
+
+    def _task_kwargs(self) -> dict:
+        return {**super()._task_kwargs(), **self._task}

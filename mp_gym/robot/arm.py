@@ -1,0 +1,344 @@
+"""The arm interface over MuJoCo: Cartesian velocity control through the tcp Jacobian.
+
+A commanded twist is turned into joint velocities by damped least squares on
+``mujoco.mj_jacSite`` at the tcp site (redundancy resolved towards a rest posture in the null
+space), integrated into the targets of the arm's joint position servos every control tick, with
+the targets kept inside the joint ranges and a bounded lead over the measured joints (so a blocked
+arm pushes with a bounded force instead of winding up). Everything the tick touches is
+preallocated here; the tick itself allocates (almost) nothing.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from mp_gym.errors import ParameterError, UnknownNameError, choices
+from mp_gym.robot.spec import RobotSpec
+
+_OBJ_WHAT = {
+    mujoco.mjtObj.mjOBJ_JOINT: "joint",
+    mujoco.mjtObj.mjOBJ_ACTUATOR: "actuator",
+    mujoco.mjtObj.mjOBJ_SITE: "site",
+    mujoco.mjtObj.mjOBJ_SENSOR: "sensor",
+    mujoco.mjtObj.mjOBJ_CAMERA: "camera",
+    mujoco.mjtObj.mjOBJ_BODY: "body",
+    mujoco.mjtObj.mjOBJ_KEY: "keyframe",
+}
+_OBJ_COUNT = {
+    mujoco.mjtObj.mjOBJ_JOINT: "njnt",
+    mujoco.mjtObj.mjOBJ_ACTUATOR: "nu",
+    mujoco.mjtObj.mjOBJ_SITE: "nsite",
+    mujoco.mjtObj.mjOBJ_SENSOR: "nsensor",
+    mujoco.mjtObj.mjOBJ_CAMERA: "ncam",
+    mujoco.mjtObj.mjOBJ_BODY: "nbody",
+    mujoco.mjtObj.mjOBJ_KEY: "nkey",
+}
+
+
+def name_id(model: mujoco.MjModel, obj: mujoco.mjtObj, name: str) -> int:
+    """Id of the model element ``name`` of type ``obj``; an error naming the valid ones if none."""
+    i = mujoco.mj_name2id(model, obj, name)
+    if i < 0:
+        n = getattr(model, _OBJ_COUNT[obj])
+        valid = [mujoco.mj_id2name(model, obj, k) or f"#{k}" for k in range(n)]
+        raise UnknownNameError(choices(name, valid, _OBJ_WHAT[obj]))
+    return i
+
+
+def as_index(ids: np.ndarray) -> slice | np.ndarray:
+    """A slice where ``ids`` are contiguous and increasing (cheaper to index), else the array."""
+    ids = np.asarray(ids, dtype=np.intp)
+    if ids.size and np.array_equal(ids, np.arange(ids[0], ids[0] + ids.size)):
+        return slice(int(ids[0]), int(ids[0]) + ids.size)
+    return ids
+
+
+def orientation_error(rot: np.ndarray, rot_target: np.ndarray) -> np.ndarray:
+    """Rotation vector (3,) in world axes taking ``rot`` to ``rot_target`` (both 3x3 world)."""
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(rot_target @ rot.T).ravel())
+    err = np.empty(3)
+    mujoco.mju_quat2Vel(err, quat, 1.0)
+    return err
+
+
+class Arm:
+    """Cartesian and joint control of a robot arm, configured by a :class:`RobotSpec`.
+
+    Args:
+        model, data: the MuJoCo model and data the robot lives in.
+        spec: names of the arm joints, their servos and the tcp site.
+        max_linear_speed: bound on the tcp's linear speed (m/s).
+        max_angular_speed: bound on the tcp's angular speed (rad/s).
+        max_joint_speed: bound on every joint speed (rad/s); joint velocities are scaled together.
+        damping: damped-least-squares damping (m, rad).
+        null_gain: pull (1/s) towards the rest posture in the Jacobian's null space.
+        max_lead: largest distance (rad) of a servo target from its measured joint.
+        limit_margin: servo targets stay this far (rad) inside the joint ranges.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        spec: RobotSpec,
+        *,
+        max_linear_speed: float = 0.3,
+        max_angular_speed: float = 1.5,
+        max_joint_speed: float = 1.5,
+        damping: float = 0.01,
+        null_gain: float = 1.0,
+        max_lead: float = 0.05,
+        limit_margin: float = 0.01,
+    ) -> None:
+        self.model = model
+        self.data = data
+        jnt = np.array([name_id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in spec.arm_joints])
+        act = np.array(
+            [name_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in spec.arm_actuators]
+        )
+        if len(jnt) != len(act):
+            raise ParameterError(
+                f"{spec.name}: {len(jnt)} arm joints but {len(act)} arm actuators; "
+                "they must pair up, base first"
+            )
+        self.n = len(jnt)
+        self._qadr = as_index(model.jnt_qposadr[jnt])
+        self._dadr = as_index(model.jnt_dofadr[jnt])
+        self._act = as_index(act)
+        self._site = name_id(model, mujoco.mjtObj.mjOBJ_SITE, spec.tcp_site)
+        self._lo = model.jnt_range[jnt, 0] + limit_margin
+        self._hi = model.jnt_range[jnt, 1] - limit_margin
+        self.joint_range = model.jnt_range[jnt].copy()
+        self.max_linear_speed = float(max_linear_speed)
+        self.max_angular_speed = float(max_angular_speed)
+        self.max_joint_speed = float(max_joint_speed)
+        self._lambda2 = float(damping) ** 2
+        self._null_gain = float(null_gain)
+        self._max_lead = float(max_lead)
+        key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, spec.home_key)
+        self.rest = (model.key_qpos[key] if key >= 0 else model.qpos0)[self._qadr].copy()
+
+        # preallocated buffers of the tick
+        nv = model.nv
+        self._jac_full = np.zeros((6, nv))
+        self._jacp = self._jac_full[:3]  # C-contiguous views that mj_jacSite fills
+        self._jacr = self._jac_full[3:]
+        self._jac = self._jac_full[:, self._dadr]  # the arm's columns (a view where contiguous)
+        if not isinstance(self._dadr, slice):
+            raise ParameterError(f"{spec.name}: arm joints must have consecutive dofs, base first")
+        self._jjt = np.zeros((6, 6))
+        self._damp_eye = np.eye(6) * self._lambda2
+        self._buf = np.zeros(self.n)
+        self._b = np.zeros(6)
+        self._x = np.zeros(6)
+        self._z = np.zeros(self.n)
+        self._qdot = np.zeros(self.n)
+        self._twist = np.zeros(6)  # as commanded
+        self._twist_w = np.zeros(6)  # in world axes
+        self._twist_lin, self._twist_ang = self._twist[:3], self._twist[3:]
+        self._tw_lin, self._tw_ang = self._twist_w[:3], self._twist_w[3:]
+        self._hand_frame = False
+        self._mode = 0  # 0 hold, 1 twist, 2 joint goal
+        self._goal = np.zeros(self.n)
+        self._target = np.zeros(self.n)
+        self._ik_data: mujoco.MjData | None = None
+        self.reset()
+
+    # -- state ------------------------------------------------------------------------------------
+
+    def reset(self) -> None:
+        """Hold where the arm is: servo targets = measured joints, no motion commanded."""
+        self._target[:] = self.data.qpos[self._qadr]
+        self._twist[:] = 0.0
+        self._mode = 0
+        self.data.ctrl[self._act] = self._target
+
+    def joint_positions(self) -> np.ndarray:
+        """Measured arm joint angles (rad), base first."""
+        return self.data.qpos[self._qadr].copy()
+
+    def joint_targets(self) -> np.ndarray:
+        """Current servo targets (rad), base first."""
+        return self._target.copy()
+
+    def joint_limit_margin(self) -> float:
+        """Smallest distance (rad) of any arm joint from either end of its range."""
+        q = self.data.qpos[self._qadr]
+        return float(min(np.min(q - self.joint_range[:, 0]), np.min(self.joint_range[:, 1] - q)))
+
+    def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position (3,) and rotation matrix (3, 3) of the tcp in the world frame.
+
+        Read from the last physics step's kinematics (MuJoCo computes them at the start of a step),
+        so they lag the joints by one physics step (2 ms).
+        """
+        return (
+            self.data.site_xpos[self._site].copy(),
+            self.data.site_xmat[self._site].reshape(3, 3).copy(),
+        )
+
+    @property
+    def moving(self) -> bool:
+        """Whether a twist or a joint goal is being executed."""
+        return self._mode != 0
+
+    # -- commands ---------------------------------------------------------------------------------
+
+    def set_twist(self, v: np.ndarray, frame: str = "world") -> None:
+        """Command a tcp twist, held until changed.
+
+        Args:
+            v: (6,) linear velocity (m/s) then angular velocity (rad/s); scaled down to the speed
+                bounds.
+            frame: ``"world"`` (world axes) or ``"hand"`` (tcp axes, following the hand as it
+                turns).
+        """
+        if frame not in ("world", "hand"):
+            raise ParameterError(choices(frame, ["world", "hand"], "twist frame"))
+        v = np.asarray(v, dtype=float)
+        if v.shape != (6,) or not np.all(np.isfinite(v)):
+            raise ParameterError(f"twist must be 6 finite numbers, got {v!r}")
+        self._twist[:] = v
+        lin = float(np.linalg.norm(v[:3]))
+        ang = float(np.linalg.norm(v[3:]))
+        if lin > self.max_linear_speed:
+            self._twist[:3] *= self.max_linear_speed / lin
+        if ang > self.max_angular_speed:
+            self._twist[3:] *= self.max_angular_speed / ang
+        self._hand_frame = frame == "hand"
+        self._mode = 1 if (lin > 0.0 or ang > 0.0) else 0
+
+    def stop(self) -> None:
+        """Stop moving: zero twist, servo targets held where they are."""
+        self._twist[:] = 0.0
+        self._mode = 0
+
+    def move_joints(self, q_target: np.ndarray) -> None:
+        """Move to joint angles ``q_target`` (rad), the targets ramping at the joint speed bound.
+
+        ``moving`` turns false once the targets have arrived.
+        """
+        q = np.asarray(q_target, dtype=float)
+        if q.shape != (self.n,) or not np.all(np.isfinite(q)):
+            raise ParameterError(f"joint target must be {self.n} finite numbers, got {q!r}")
+        np.clip(q, self._lo, self._hi, out=self._goal)
+        self._twist[:] = 0.0
+        self._mode = 2
+
+    # -- control tick -----------------------------------------------------------------------------
+
+    def tick(self, dt: float) -> None:
+        """Advance the servo targets by one control period ``dt`` (s) and write them to ``ctrl``."""
+        if self._mode == 0:
+            return
+        d = self.data
+        target = self._target
+        if self._mode == 2:
+            step = self.max_joint_speed * dt
+            np.subtract(self._goal, target, out=self._qdot)
+            np.clip(self._qdot, -step, step, out=self._qdot)
+            target += self._qdot
+            if np.all(np.abs(self._goal - target) < 1e-9):
+                self._mode = 0
+            d.ctrl[self._act] = target
+            return
+
+        jac = self._jac
+        mujoco.mj_jacSite(self.model, d, self._jacp, self._jacr, self._site)
+        tw = self._twist_w
+        if self._hand_frame:
+            rot = d.site_xmat[self._site]
+            mujoco.mju_mulMatVec3(self._tw_lin, rot, self._twist_lin)
+            mujoco.mju_mulMatVec3(self._tw_ang, rot, self._twist_ang)
+        else:
+            tw[:] = self._twist
+        q = d.qpos[self._qadr]
+        z = self._z
+        # null-space pull to the rest posture: qdot = J+ (v - J z) + z, J+ = J^T (J J^T + l^2 I)^-1
+        np.subtract(self.rest, q, out=z)
+        z *= self._null_gain
+        b = self._b
+        np.dot(jac, z, out=b)
+        np.subtract(tw, b, out=b)
+        jjt = self._jjt
+        np.dot(jac, jac.T, out=jjt)
+        jjt += self._damp_eye
+        mujoco.mju_cholFactor(jjt, 0.0)
+        mujoco.mju_cholSolve(self._x, jjt, b)
+        qdot = self._qdot
+        np.dot(jac.T, self._x, out=qdot)
+        qdot += z
+        buf = self._buf
+        np.abs(qdot, out=buf)
+        peak = buf.max()
+        if peak > self.max_joint_speed:
+            qdot *= self.max_joint_speed * dt / peak
+        else:
+            qdot *= dt
+        target += qdot
+        np.minimum(target, self._hi, out=target)
+        np.maximum(target, self._lo, out=target)
+        np.add(q, self._max_lead, out=buf)
+        np.minimum(target, buf, out=target)
+        np.subtract(q, self._max_lead, out=buf)
+        np.maximum(target, buf, out=target)
+        d.ctrl[self._act] = target
+
+    # -- kinematics -------------------------------------------------------------------------------
+
+    def inverse_kinematics(
+        self,
+        pos: np.ndarray,
+        rot: np.ndarray | None = None,
+        *,
+        q_start: np.ndarray | None = None,
+        tol_pos: float = 0.002,
+        tol_rot: float = 0.01,
+        max_iter: int = 150,
+    ) -> np.ndarray | None:
+        """Joint angles that put the tcp at ``pos`` with rotation ``rot``, or ``None``.
+
+        Damped least squares on a private copy of the data, from ``q_start`` (default: the
+        measured joints), with the joints kept inside their ranges. ``rot=None`` keeps the tcp's
+        current rotation.
+        """
+        m = self.model
+        if self._ik_data is None:
+            self._ik_data = mujoco.MjData(m)
+        ik = self._ik_data
+        ik.qpos[:] = self.data.qpos
+        if q_start is not None:
+            ik.qpos[self._qadr] = q_start
+        pos = np.asarray(pos, dtype=float)
+        rot_t = self.data.site_xmat[self._site].reshape(3, 3).copy() if rot is None else rot
+        jacp = np.zeros((3, m.nv))
+        jacr = np.zeros((3, m.nv))
+        jac = np.zeros((6, self.n))
+        err = np.zeros(6)
+        eye = np.eye(6) * self._lambda2
+        lo, hi = self.joint_range[:, 0], self.joint_range[:, 1]
+        for _ in range(max_iter):
+            mujoco.mj_kinematics(m, ik)
+            mujoco.mj_comPos(m, ik)
+            err[:3] = pos - ik.site_xpos[self._site]
+            err[3:] = orientation_error(ik.site_xmat[self._site].reshape(3, 3), rot_t)
+            if np.linalg.norm(err[:3]) < tol_pos and np.linalg.norm(err[3:]) < tol_rot:
+                return ik.qpos[self._qadr].copy()
+            mujoco.mj_jacSite(m, ik, jacp, jacr, self._site)
+            jac[:3] = jacp[:, self._dadr]
+            jac[3:] = jacr[:, self._dadr]
+            # bounded steps keep the linearisation honest far from the goal
+            e = err.copy()
+            e[:3] *= min(1.0, 0.1 / max(np.linalg.norm(e[:3]), 1e-12))
+            e[3:] *= min(1.0, 0.3 / max(np.linalg.norm(e[3:]), 1e-12))
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + eye, e)
+            q = ik.qpos[self._qadr] + dq
+            ik.qpos[self._qadr] = np.clip(q, lo, hi)
+        return None
+
+    def reachable(self, pos: np.ndarray, rot: np.ndarray | None = None) -> bool:
+        """Whether the tcp can reach ``pos`` (with rotation ``rot``; ``None`` keeps the current
+        one) within the joint ranges: a cheap iterative IK check on a copy of the data."""
+        return self.inverse_kinematics(pos, rot, tol_pos=0.005, tol_rot=0.02) is not None

@@ -1,0 +1,443 @@
+"""The hand interface over MuJoCo: preshapes, closing with stop-on-contact, grip force, opening.
+
+Every hand actuator is a position servo. Its target ramps towards a goal at a bounded speed each
+control tick. Closing (measured facts in DESIGN.md):
+
+- ``three_finger``: a finger's target advances at the closing speed until the finger's touch
+  reading passes the contact threshold; then the target freezes at the contact angle plus a
+  squeeze that gives the requested grip force (force x lever arm / servo stiffness). The target
+  never leads the measured angle by more than ``max_lead``, so a finger blocked where it has no
+  touch sensor (proximal link) stalls with a bounded force and counts as settled.
+- ``parallel_jaw``: with no force given the target goes past the closed stop, so the grip force
+  saturates at the actuator's ``forcerange``; with a force given, jaws stop on contact and squeeze
+  like a finger.
+
+The closing direction of an actuator is towards the end of its ``ctrlrange`` farther from its
+``open`` preshape value. An actuator shared by several fingers (coupled jaws) freezes once all of
+them touch.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from mp_gym.errors import ParameterError, choices
+from mp_gym.robot.arm import as_index, name_id
+from mp_gym.robot.spec import RobotSpec
+from mp_gym.vocabulary import PRESHAPE_ALIASES, Preshape
+
+
+class Hand:
+    """A robot hand configured by a :class:`RobotSpec`.
+
+    Args:
+        model, data: the MuJoCo model and data.
+        spec: fingers (actuators, joints, touch sensors), preshapes, hand kind.
+        closing_speed: speed of the closing targets (actuator units/s: rad/s or m/s).
+        open_speed: speed of the targets when opening or preshaping.
+        contact_threshold: touch reading (N) that counts as contact.
+        grip_force: default grip force (N) per finger after contact.
+        max_lead: largest lead of a closing target over its measured joint (actuator units).
+        settle_velocity: actuator speed below which a finger counts as still.
+        settle_ticks: consecutive still ticks before the hand is settled.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        spec: RobotSpec,
+        *,
+        closing_speed: float = 1.0,
+        open_speed: float = 2.0,
+        contact_threshold: float = 0.5,
+        grip_force: float = 10.0,
+        max_lead: float = 0.3,
+        settle_velocity: float = 0.05,
+        settle_ticks: int = 5,
+    ) -> None:
+        if spec.hand_kind not in ("three_finger", "parallel_jaw"):
+            raise ParameterError(
+                choices(spec.hand_kind, ["three_finger", "parallel_jaw"], "hand kind")
+            )
+        if not spec.fingers:
+            raise ParameterError(f"{spec.name}: a hand needs at least one finger")
+        self.model = model
+        self.data = data
+        self.spec = spec
+        self.kind = spec.hand_kind
+        self.closing_speed = float(closing_speed)
+        self.open_speed = float(open_speed)
+        self.contact_threshold = float(contact_threshold)
+        self.grip_force = float(grip_force)
+        self._max_lead = float(max_lead)
+        self._settle_velocity = float(settle_velocity)
+        self._settle_ticks = int(settle_ticks)
+        act = mujoco.mjtObj.mjOBJ_ACTUATOR
+
+        # hand actuators: finger actuators first (in finger order, shared ones once), then the
+        # others named by preshapes (a spread)
+        names: list[str] = []
+        for f in spec.fingers:
+            if f.actuator not in names:
+                names.append(f.actuator)
+        self._nfa = len(names)  # finger actuators are names[:nfa]
+        for shape in spec.preshapes.values():
+            for a in shape:
+                if a not in names:
+                    names.append(a)
+        self.actuator_names = tuple(names)
+        self._act = np.array([name_id(model, act, n) for n in names], dtype=np.intp)
+        self._fact = self._act[: self._nfa]
+        lo = model.actuator_ctrlrange[self._act, 0].copy()
+        hi = model.actuator_ctrlrange[self._act, 1].copy()
+        limited = model.actuator_ctrllimited[self._act].astype(bool)
+        jnt = model.actuator_trnid[self._act, 0]
+        lo[~limited] = model.jnt_range[jnt[~limited], 0]
+        hi[~limited] = model.jnt_range[jnt[~limited], 1]
+        self._lo, self._hi = lo, hi
+
+        open_shape = spec.preshapes.get("open", {})
+        self._open = np.array([open_shape.get(n, lo[i]) for i, n in enumerate(names)], dtype=float)
+        far_hi = np.abs(hi - self._open) >= np.abs(self._open - lo)
+        self._closed = np.where(far_hi, hi, lo)
+        self._dir = np.where(far_hi, 1.0, -1.0)[: self._nfa]
+        self._kp = model.actuator_gainprm[self._fact, 0].copy()
+
+        # touch sensors: finger f owns sensordata[_touch_adr[f_start:f_end]]
+        sensor = mujoco.mjtObj.mjOBJ_SENSOR
+        adr, owner = [], []
+        for k, f in enumerate(spec.fingers):
+            if not f.touch_sensors:
+                raise ParameterError(f"{spec.name}: finger '{f.name}' has no touch sensors")
+            for s in f.touch_sensors:
+                sid = name_id(model, sensor, s)
+                adr.append(model.sensor_adr[sid])
+                owner.append(k)
+        self._touch_adr = np.array(adr, dtype=np.intp)
+        nf = len(spec.fingers)
+        self._touch_sum = np.zeros((nf, len(adr)))  # finger x sensor, 1 where it owns it
+        self._touch_sum[owner, np.arange(len(adr))] = 1.0
+        # finger actuator k needs all its fingers in contact: count of fingers per actuator
+        self._act_fingers = np.zeros((self._nfa, nf))
+        for k, f in enumerate(spec.fingers):
+            self._act_fingers[names.index(f.actuator), k] = 1.0
+        self._act_nfingers = self._act_fingers.sum(axis=1)
+        self._touch_sites = [
+            np.array(
+                [model.sensor_objid[name_id(model, sensor, s)] for s in f.touch_sensors],
+                dtype=np.intp,
+            )
+            for f in spec.fingers
+        ]
+        self._finger_qadr = [
+            np.array(
+                [model.jnt_qposadr[name_id(model, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in f.joints],
+                dtype=np.intp,
+            )
+            for f in spec.fingers
+        ]
+        self._lever = self._levers()
+        self._aperture_tables: dict[tuple[float, ...], tuple[np.ndarray, np.ndarray]] = {}
+
+        # per-tick state: plain Python lists (a handful of actuators: cheaper than numpy calls)
+        self._acts = as_index(self._act)
+        self._facts = as_index(self._fact)
+        self._touch_idx = as_index(self._touch_adr)
+        self._finger_of_touch = owner
+        self._fingers_of_act = [
+            [k for k, f in enumerate(spec.fingers) if f.actuator == n] for n in names[: self._nfa]
+        ]
+        self._lo_l, self._hi_l = lo.tolist(), hi.tolist()
+        self._dir_l = self._dir.tolist()
+        n = len(names)
+        self._t = [0.0] * n  # targets
+        self._g = [0.0] * n  # goals
+        self._r = [self.open_speed] * n  # ramp rates
+        self._frozen = [False] * self._nfa
+        self._sq = [0.0] * self._nfa  # squeeze past the contact position
+        self._closing = False
+        self._saturate = False
+        self._ramping = False
+        self._still = 0
+        self.reset()
+
+    # -- set-up helpers ---------------------------------------------------------------------------
+
+    def _levers(self) -> np.ndarray:
+        """Lever arm (m) from each finger actuator's joint to its pads, open hand; 1 for slides."""
+        m = self.model
+        d = mujoco.MjData(m)
+        self._set_scratch(d, self._open)
+        lever = np.ones(self._nfa)
+        for k in range(self._nfa):
+            j = m.actuator_trnid[self._fact[k], 0]
+            if m.jnt_type[j] != mujoco.mjtJoint.mjJNT_HINGE:
+                continue
+            arms = []
+            for f, sites in enumerate(self._touch_sites):
+                if self._act_fingers[k, f]:
+                    pad = d.site_xpos[sites].mean(axis=0)
+                    r = pad - d.xanchor[j]
+                    arms.append(np.linalg.norm(r - np.dot(r, d.xaxis[j]) * d.xaxis[j]))
+            lever[k] = float(np.mean(arms))
+        return lever
+
+    def _set_scratch(self, d: mujoco.MjData, values: np.ndarray) -> None:
+        """Kinematics of a scratch ``d`` with the hand actuators' joints at ``values`` and the
+        joints coupled to them by joint equalities following."""
+        m = self.model
+        d.qpos[:] = self.data.qpos
+        for a, v in zip(self._act, values, strict=True):
+            d.qpos[m.jnt_qposadr[m.actuator_trnid[a, 0]]] = v
+        for e in range(m.neq):
+            if m.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT and m.eq_obj2id[e] >= 0:
+                c = m.eq_data[e, :5]
+                q2 = d.qpos[m.jnt_qposadr[m.eq_obj2id[e]]]
+                d.qpos[m.jnt_qposadr[m.eq_obj1id[e]]] = c[0] + q2 * (
+                    c[1] + q2 * (c[2] + q2 * (c[3] + q2 * c[4]))
+                )
+        mujoco.mj_kinematics(m, d)
+
+    def _aperture_of(self, d: mujoco.MjData) -> float:
+        """Narrowest opening (m) between opposing pad sites: site i of the last finger (the
+        thumb) against site i of the others (their mean), the closest pair; pad centres where
+        the fingers' site counts differ."""
+        xpos = d.site_xpos
+        sites = self._touch_sites
+        if len(sites) == 1:
+            return 0.0
+        if len({s.size for s in sites}) > 1:
+            c = [xpos[s].mean(axis=0) for s in sites]
+            return float(np.linalg.norm(c[-1] - np.mean(c[:-1], axis=0)))
+        others = np.mean([xpos[s] for s in sites[:-1]], axis=0)
+        return float(np.min(np.linalg.norm(xpos[sites[-1]] - others, axis=1)))
+
+    def _aperture_table(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Aperture (increasing) and closing fraction, for the fingers going from open to closed
+        together with the other actuators at ``values``."""
+        key = tuple(np.round(values[self._nfa :], 4))
+        if key not in self._aperture_tables:
+            d = mujoco.MjData(self.model)
+            fractions = np.linspace(0.0, 1.0, 61)
+            ap = np.empty_like(fractions)
+            v = values.copy()
+            for i, s in enumerate(fractions):
+                v[: self._nfa] = self._open[: self._nfa] + s * (
+                    self._closed[: self._nfa] - self._open[: self._nfa]
+                )
+                self._set_scratch(d, v)
+                ap[i] = self._aperture_of(d)
+            # keep the monotone (opening) part: fingers crossing each other make it turn
+            stop = int(np.argmin(ap)) + 1
+            ap, fractions = ap[:stop][::-1], fractions[:stop][::-1]
+            self._aperture_tables[key] = (ap, fractions)
+        return self._aperture_tables[key]
+
+    # -- state ------------------------------------------------------------------------------------
+
+    def reset(self) -> None:
+        """Hold where the hand is: targets = measured actuator positions, nothing closing."""
+        self._t[:] = self.data.actuator_length[self._acts].tolist()
+        self._g[:] = self._t
+        self._r[:] = [self.open_speed] * len(self._t)
+        self._frozen[:] = [False] * self._nfa
+        self._closing = False
+        self._saturate = False
+        self._ramping = False
+        self._still = 0
+        self.data.ctrl[self._acts] = self._t
+
+    @property
+    def preshapes(self) -> tuple[str, ...]:
+        """The preshape names this hand knows."""
+        return tuple(self.spec.preshapes)
+
+    def preshape(self, name: str, size: float | None = None) -> None:
+        """Shape the hand for a grasp: ``open``, ``parallel`` (``pinch``), ``cylindrical``,
+        ``spherical``, ``hook`` (and their aliases).
+
+        Args:
+            name: preshape name; an unknown one raises, listing the valid names.
+            size: pregrasp opening (m) between the opposing pads, clipped to what the hand can do;
+                ``None`` keeps the preshape's own finger positions.
+        """
+        shape = self._lookup_preshape(name)
+        goal = np.array(self._t)
+        for i, n in enumerate(self.actuator_names):
+            if n in shape:
+                goal[i] = shape[n]
+        if size is not None:
+            if not np.isfinite(size) or size < 0.0:
+                raise ParameterError(f"preshape size must be a non-negative length (m), got {size}")
+            ap, frac = self._aperture_table(goal)
+            s = float(np.interp(size, ap, frac))
+            goal[: self._nfa] = self._open[: self._nfa] + s * (
+                self._closed[: self._nfa] - self._open[: self._nfa]
+            )
+        self._start_ramp(goal, self.open_speed)
+
+    def _lookup_preshape(self, name: str) -> dict[str, float]:
+        shapes = self.spec.preshapes
+        if name in shapes:
+            return shapes[name]
+        canonical = PRESHAPE_ALIASES.get(name)
+        if canonical is None and name in {p.value for p in Preshape}:
+            canonical = Preshape(name)
+        if canonical is not None and canonical.value in shapes:
+            return shapes[canonical.value]
+        valid = list(shapes) + [a for a, p in PRESHAPE_ALIASES.items() if p.value in shapes]
+        raise ParameterError(choices(name, valid, f"preshape of {self.spec.name}"))
+
+    def _start_ramp(self, goal: np.ndarray, rate: float) -> None:
+        self._g[:] = np.clip(goal, self._lo, self._hi).tolist()
+        self._r[:] = [rate] * len(self._g)
+        self._closing = False
+        self._frozen[:] = [False] * self._nfa
+        self._saturate = False
+        self._ramping = True
+        self._still = 0
+
+    def close(self, force: float | None = None) -> None:
+        """Close the fingers until each stops on contact, then grip with ``force`` (N per finger).
+
+        Called again while holding, it re-squeezes every finger in contact to the new force (grip
+        force adaptation). ``force=None``: the default grip force (three-finger hand) or the
+        saturated ``forcerange`` grip (parallel jaw).
+        """
+        if force is not None and (not np.isfinite(force) or force <= 0.0):
+            raise ParameterError(f"grip force must be positive (N), got {force}")
+        f = self.grip_force if force is None else float(force)
+        self._sq[:] = (self._dir * f * self._lever / self._kp).tolist()
+        self._saturate = self.kind == "parallel_jaw" and force is None
+        if not self._closing or self._saturate:
+            self._frozen[:] = [False] * self._nfa
+        self._closing = True
+        self._ramping = True
+        self._still = 0
+        length = self.data.actuator_length[self._facts].tolist()
+        for k in range(self._nfa):
+            self._r[k] = self.closing_speed
+            if self._frozen[k]:  # re-squeeze from where the finger is now
+                t = min(max(length[k] + self._sq[k], self._lo_l[k]), self._hi_l[k])
+                self._t[k] = self._g[k] = t
+            else:
+                self._g[k] = float(self._closed[k])
+        self.data.ctrl[self._acts] = self._t
+
+    def open(self, speed: float | None = None) -> None:
+        """Open the fingers fully at ``speed`` (actuator units/s; default ``open_speed``)."""
+        if speed is not None and (not np.isfinite(speed) or speed <= 0.0):
+            raise ParameterError(f"opening speed must be positive, got {speed}")
+        goal = np.array(self._t)
+        goal[: self._nfa] = self._open[: self._nfa]
+        self._start_ramp(goal, self.open_speed if speed is None else float(speed))
+
+    # -- control tick -----------------------------------------------------------------------------
+
+    def tick(self, dt: float) -> None:
+        """Advance the actuator targets by one control period ``dt`` (s); write them to ``ctrl``."""
+        d = self.data
+        if self._ramping:
+            t, g, r = self._t, self._g, self._r
+            moved = False
+            closing = self._closing
+            if closing:
+                length = d.actuator_length[self._facts].tolist()
+                if not self._saturate:
+                    force = [0.0] * len(self.spec.fingers)
+                    for f, x in zip(
+                        self._finger_of_touch, d.sensordata[self._touch_idx].tolist(), strict=True
+                    ):
+                        force[f] += x
+                    thr = self.contact_threshold
+                    for k, fingers in enumerate(self._fingers_of_act):
+                        if not self._frozen[k] and all(force[f] > thr for f in fingers):
+                            tk = min(max(length[k] + self._sq[k], self._lo_l[k]), self._hi_l[k])
+                            t[k] = g[k] = tk
+                            self._frozen[k] = True
+                            moved = True
+            for i in range(len(t)):
+                ti, gi = t[i], g[i]
+                if ti != gi:
+                    s = r[i] * dt
+                    ti = gi if abs(gi - ti) <= s else (ti + s if gi > ti else ti - s)
+                    if closing and i < self._nfa and not self._saturate:
+                        # a closing finger never leads its joint by more than max_lead
+                        lead = self._max_lead
+                        if self._dir_l[i] > 0.0:
+                            ti = min(ti, length[i] + lead)
+                        else:
+                            ti = max(ti, length[i] - lead)
+                    t[i] = ti
+                    moved = True
+            if moved:
+                d.ctrl[self._acts] = t
+            elif not closing:
+                self._ramping = False
+        tol = self._settle_velocity
+        v = d.actuator_velocity[self._acts]
+        if v.max() < tol and v.min() > -tol:
+            self._still += 1
+        else:
+            self._still = 0
+
+    # -- readings ---------------------------------------------------------------------------------
+
+    def is_settled(self) -> bool:
+        """Whether the fingers have stopped moving: closed on an object, at a limit or at target.
+
+        A closing finger counts once it is frozen on contact, stalled at its lead bound or at the
+        closed end; an opening or preshaping one once its target has arrived.
+        """
+        if self._still < self._settle_ticks:
+            return False
+        t, g = self._t, self._g
+        if self._closing:
+            length = self.data.actuator_length[self._facts].tolist()
+            for k in range(self._nfa):
+                stalled = abs(t[k] - length[k]) >= 0.9 * self._max_lead
+                if not (t[k] == g[k] or self._frozen[k] or stalled or self._saturate):
+                    return False
+            return all(t[i] == g[i] for i in range(self._nfa, len(t)))
+        return t == g
+
+    @property
+    def closing(self) -> bool:
+        """Whether the last command was :meth:`close`."""
+        return self._closing
+
+    def finger_angles(self) -> dict[str, np.ndarray]:
+        """Joint angles (rad, or m for slides) of each finger, proximal first."""
+        q = self.data.qpos
+        return {
+            f.name: q[a].copy() for f, a in zip(self.spec.fingers, self._finger_qadr, strict=True)
+        }
+
+    def finger_forces(self) -> dict[str, float]:
+        """Total touch reading (N) per finger, noise-free: what the hand's own servo loop sees."""
+        force = self._touch_sum @ self.data.sensordata[self._touch_adr]
+        return {f.name: float(force[k]) for k, f in enumerate(self.spec.fingers)}
+
+    def in_contact(self) -> dict[str, bool]:
+        """Whether each finger's touch reading passes the contact threshold."""
+        force = self._touch_sum @ self.data.sensordata[self._touch_adr]
+        return {
+            f.name: bool(force[k] > self.contact_threshold) for k, f in enumerate(self.spec.fingers)
+        }
+
+    def aperture(self) -> float:
+        """Current opening (m) between the opposing pads (the last finger against the mean of the
+        others, narrowest pair of corresponding touch sites), from the current kinematics."""
+        return self._aperture_of(self.data)
+
+    def aperture_range(self, preshape: str = "open") -> tuple[float, float]:
+        """Smallest and largest pregrasp opening (m) reachable with ``preshape``."""
+        shape = self._lookup_preshape(preshape)
+        values = self._open.copy()
+        for i, n in enumerate(self.actuator_names):
+            if n in shape:
+                values[i] = shape[n]
+        ap, _ = self._aperture_table(values)
+        return float(ap[0]), float(ap[-1])

@@ -1,0 +1,89 @@
+"""The one MuJoCo implementation of the robot interfaces, configured by a :class:`RobotSpec`.
+
+Controllers are written against :class:`Robot` (its :class:`Arm`, :class:`Hand` and
+:class:`Sensors`) only. One :meth:`Robot.step` is one control tick: the arm's and the hand's
+targets advance by one control period, then ``mujoco.mj_step`` runs that period's physics steps.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from mp_gym.errors import ParameterError
+from mp_gym.robot.arm import Arm, orientation_error
+from mp_gym.robot.hand import Hand
+from mp_gym.robot.sensors import CapabilityError, SensorNoise, Sensors
+from mp_gym.robot.spec import RobotSpec
+
+__all__ = [
+    "Arm",
+    "CapabilityError",
+    "Hand",
+    "Robot",
+    "SensorNoise",
+    "Sensors",
+    "orientation_error",
+]
+
+
+class Robot:
+    """An arm with a hand and sensors in a MuJoCo model.
+
+    Args:
+        model, data: the compiled scene holding the robot.
+        spec: the robot's name map.
+        control_period: seconds per control tick; rounded to a whole number of physics steps.
+        noise: sensor noise levels.
+        rng: generator for the sensor noise (default: seeded with 0).
+
+    Attributes:
+        spec, model, data: as given.
+        capabilities: what the factories may rely on (from the spec).
+        control_period: the tick actually used (a multiple of the model's timestep).
+        arm, hand, sensors: the interfaces.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        spec: RobotSpec,
+        *,
+        control_period: float = 0.01,
+        noise: SensorNoise = SensorNoise(),  # noqa: B008 (frozen, immutable)
+        rng: np.random.Generator | None = None,
+    ) -> None:
+        if not np.isfinite(control_period) or control_period <= 0.0:
+            raise ParameterError(f"control period must be positive (s), got {control_period}")
+        self.spec = spec
+        self.model = model
+        self.data = data
+        self.capabilities: frozenset[str] = frozenset(spec.capabilities)
+        self._nstep = max(1, round(control_period / model.opt.timestep))
+        self.control_period = self._nstep * model.opt.timestep
+        self._timestep = float(model.opt.timestep)
+        self.rng = np.random.default_rng(0) if rng is None else rng
+        self.arm = Arm(model, data, spec)
+        self.hand = Hand(model, data, spec)
+        self.sensors = Sensors(model, data, spec, noise=noise, rng=self.rng)
+
+    @property
+    def physics_steps_per_tick(self) -> int:
+        return self._nstep
+
+    def reset(self) -> None:
+        """Restore the controllers' state: targets = current joints, nothing commanded.
+
+        Does not touch the physics state (call it after ``mj_resetDataKeyframe``)."""
+        self.arm.reset()
+        self.hand.reset()
+
+    def step(self, n_physics_steps: int | None = None) -> None:
+        """One control tick: apply the arm and hand commands, then step the physics one control
+        period (or ``n_physics_steps`` steps)."""
+        n = self._nstep if n_physics_steps is None else int(n_physics_steps)
+        dt = n * self._timestep
+        self.arm.tick(dt)
+        self.hand.tick(dt)
+        mujoco.mj_step(self.model, self.data, n)

@@ -1,0 +1,255 @@
+"""The sensor interface over MuJoCo: wrist wrench, fingertip tactile arrays, head depth camera.
+
+Readings come from MuJoCo sensors (``force`` / ``torque`` at the wrist site, ``touch`` per pad
+site) and, for depth, from ``mujoco.mj_multiRay`` cast from the camera (no OpenGL). Noise from a
+:class:`SensorNoise` is added with the robot's seeded generator.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from mp_gym.errors import MpGymError, ParameterError, choices
+from mp_gym.robot.arm import name_id
+from mp_gym.robot.spec import RobotSpec
+
+
+class CapabilityError(MpGymError):
+    """A reading or command that this robot's hardware does not have (no F/T, no camera)."""
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """Standard deviations of zero-mean Gaussian sensor noise.
+
+    Attributes:
+        force_std: wrist force (N), per axis.
+        torque_std: wrist torque (Nm), per axis.
+        tactile_std: each touch sensor (N); readings stay non-negative.
+        depth_std: depth camera (m), per valid pixel.
+    """
+
+    force_std: float = 0.05
+    torque_std: float = 0.002
+    tactile_std: float = 0.02
+    depth_std: float = 0.001
+
+    def __post_init__(self) -> None:
+        for name in ("force_std", "torque_std", "tactile_std", "depth_std"):
+            v = getattr(self, name)
+            if not np.isfinite(v) or v < 0.0:
+                raise ParameterError(f"SensorNoise.{name} must be a non-negative number, got {v}")
+
+
+#: geom groups a depth ray sees: 0, 1 and 3 (collision); not 2 (visual-only decoration), 4, 5
+DEPTH_GEOM_GROUPS = np.array([1, 1, 0, 1, 0, 0], dtype=np.uint8)
+
+
+class Sensors:
+    """A robot's sensors, configured by a :class:`RobotSpec`.
+
+    Args:
+        model, data: the MuJoCo model and data.
+        spec: the F/T sensor and site names, fingers' touch sensors, depth camera.
+        noise: noise levels.
+        rng: generator for the noise.
+        depth_range: (near, far) range (m) of the depth camera; outside it a pixel reads 0.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        spec: RobotSpec,
+        *,
+        noise: SensorNoise,
+        rng: np.random.Generator,
+        depth_range: tuple[float, float] = (0.4, 4.5),
+    ) -> None:
+        self.model = model
+        self.data = data
+        self.spec = spec
+        self.noise = noise
+        self.rng = rng
+        sensor = mujoco.mjtObj.mjOBJ_SENSOR
+        self._tcp = name_id(model, mujoco.mjtObj.mjOBJ_SITE, spec.tcp_site)
+        self._has_ft = spec.force_sensor is not None and spec.torque_sensor is not None
+        if self._has_ft:
+            fid = name_id(model, sensor, spec.force_sensor)
+            tid = name_id(model, sensor, spec.torque_sensor)
+            self._fadr = int(model.sensor_adr[fid])
+            self._tadr = int(model.sensor_adr[tid])
+            self._ft_site = int(model.sensor_objid[fid])
+            self._ft_body = int(model.site_bodyid[self._ft_site])
+            payload = float(model.body_subtreemass[self._ft_body])
+            self._weight = payload * np.array(model.opt.gravity)
+            self._v = [np.zeros(3) for _ in range(6)]
+            self._ft_std = np.repeat([noise.force_std, noise.torque_std], 3)
+            self._ft_noisy = bool(np.any(self._ft_std > 0.0))
+        self._touch_adr = []
+        self._touch_site = []
+        for f in spec.fingers:
+            ids = [name_id(model, sensor, s) for s in f.touch_sensors]
+            self._touch_adr.append(np.array([model.sensor_adr[i] for i in ids], dtype=np.intp))
+            self._touch_site.append(np.array([model.sensor_objid[i] for i in ids], dtype=np.intp))
+        self._cam = -1
+        if spec.depth_camera is not None:
+            self._cam = name_id(model, mujoco.mjtObj.mjOBJ_CAMERA, spec.depth_camera)
+            w, h = (int(x) for x in model.cam_resolution[self._cam])
+            fovy = np.deg2rad(model.cam_fovy[self._cam])
+            f = 0.5 * h / np.tan(0.5 * fovy)
+            u = (np.arange(w) + 0.5 - 0.5 * w) / f
+            v = -(np.arange(h) + 0.5 - 0.5 * h) / f
+            uu, vv = np.meshgrid(u, v)
+            # ray directions in the camera frame (looks along -z, x right, y up), unit length;
+            # _zcos turns a ray length into depth along the optical axis
+            dirs = np.stack([uu, vv, -np.ones_like(uu)], axis=-1).reshape(-1, 3)
+            norm = np.linalg.norm(dirs, axis=1)
+            self._dirs_cam = dirs / norm[:, None]
+            self._zcos = 1.0 / norm
+            self._shape = (h, w)
+            self._geomid = np.zeros(h * w, dtype=np.int32)
+            self._dist = np.zeros(h * w)
+            self._cam_body = int(model.cam_bodyid[self._cam])
+        self.depth_range = (float(depth_range[0]), float(depth_range[1]))
+
+    # -- wrist F/T --------------------------------------------------------------------------------
+
+    @property
+    def has_wrench(self) -> bool:
+        return self._has_ft
+
+    def wrench(self, frame: str = "hand") -> np.ndarray:
+        """External wrench (6,) on the hand: force (N) then torque (Nm) about the tcp.
+
+        The F/T reading with the hand's own (static) weight removed, as a gravity-compensated JR3
+        reports it: holding a mass m pointing down reads ``+m g`` along the tcp z axis; pushing
+        the fingertips onto a surface reads negative z. ``frame``: ``"hand"`` (tcp axes) or
+        ``"world"`` (world axes, still about the tcp). Zeros if the robot has no F/T sensor.
+        """
+        if frame not in ("hand", "world"):
+            raise ParameterError(choices(frame, ["hand", "world"], "wrench frame"))
+        if not self._has_ft:
+            return np.zeros(6)
+        d = self.data
+        sd = d.sensordata
+        v = self._v  # preallocated 3-vectors
+        f_parent, t_parent, arm, force, torque, tmp = v
+        rot = d.site_xmat[self._ft_site]
+        # the sensor reads the parent's wrench on the hand (site frame, about the site)
+        mujoco.mju_mulMatVec3(f_parent, rot, sd[self._fadr : self._fadr + 3])
+        mujoco.mju_mulMatVec3(t_parent, rot, sd[self._tadr : self._tadr + 3])
+        p = d.site_xpos[self._ft_site]
+        weight = self._weight
+        np.subtract(-weight, f_parent, out=force)
+        np.subtract(d.subtree_com[self._ft_body], p, out=arm)
+        mujoco.mju_cross(tmp, arm, weight)
+        np.add(t_parent, tmp, out=torque)
+        np.negative(torque, out=torque)
+        # refer the torque to the tcp
+        np.subtract(p, d.site_xpos[self._tcp], out=arm)
+        mujoco.mju_cross(tmp, arm, force)
+        torque += tmp
+        out = np.empty(6)
+        if frame == "hand":
+            rt = d.site_xmat[self._tcp]
+            mujoco.mju_mulMatTVec3(out[:3], rt, force)
+            mujoco.mju_mulMatTVec3(out[3:], rt, torque)
+        else:
+            out[:3] = force
+            out[3:] = torque
+        if self._ft_noisy:
+            out += self._ft_std * self.rng.standard_normal(6)
+        return out
+
+    # -- tactile ----------------------------------------------------------------------------------
+
+    def tactile_raw(self) -> dict[str, np.ndarray]:
+        """Each finger's touch readings (N), one per pad site in the spec's order, with noise."""
+        sd = self.data.sensordata
+        out = {}
+        for f, adr in zip(self.spec.fingers, self._touch_adr, strict=True):
+            r = sd[adr].copy()
+            if self.noise.tactile_std > 0.0:
+                r += self.rng.normal(0.0, self.noise.tactile_std, r.size)
+                np.maximum(r, 0.0, out=r)
+            out[f.name] = r
+        return out
+
+    def tactile(self) -> dict[str, tuple[float, np.ndarray]]:
+        """Finger -> (total normal force (N), force-weighted centroid of its pad sites in the world
+        frame, NaN where the finger feels less than 0.1 N)."""
+        raw = self.tactile_raw()
+        xpos = self.data.site_xpos
+        out = {}
+        for f, sites in zip(self.spec.fingers, self._touch_site, strict=True):
+            r = raw[f.name]
+            total = float(r.sum())
+            if total > 0.1:
+                centroid = (r[:, None] * xpos[sites]).sum(axis=0) / total
+            else:
+                centroid = np.full(3, np.nan)
+            out[f.name] = (total, centroid)
+        return out
+
+    # -- depth camera -----------------------------------------------------------------------------
+
+    @property
+    def has_depth(self) -> bool:
+        return self._cam >= 0
+
+    def _cast(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Ray lengths (m, -1 for no hit), camera position and world ray directions."""
+        if self._cam < 0:
+            raise CapabilityError(f"{self.spec.name} has no depth camera")
+        d = self.data
+        pos = d.cam_xpos[self._cam].copy()
+        dirs = self._dirs_cam @ d.cam_xmat[self._cam].reshape(3, 3).T
+        mujoco.mj_multiRay(
+            self.model,
+            d,
+            pos,
+            dirs.ravel(),
+            DEPTH_GEOM_GROUPS,
+            True,
+            self._cam_body,
+            self._geomid,
+            self._dist,
+            None,
+            self._dist.size,
+            self.depth_range[1] / self._zcos.min(),
+        )
+        return self._dist, pos, dirs
+
+    def _depth(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        dist, pos, dirs = self._cast()
+        depth = dist * self._zcos
+        near, far = self.depth_range
+        valid = (dist >= 0.0) & (depth >= near) & (depth <= far)
+        if self.noise.depth_std > 0.0:
+            depth += self.rng.normal(0.0, self.noise.depth_std, depth.size)
+        depth[~valid] = 0.0
+        return depth, pos, dirs
+
+    def depth_image(self) -> np.ndarray:
+        """Depth image (H, W) in metres along the optical axis, with noise; 0 where nothing is
+        within the camera's range (as a Kinect reports it)."""
+        return self._depth()[0].reshape(self._shape)
+
+    def point_cloud(self) -> np.ndarray:
+        """World-frame points (N, 3) of the valid pixels of a fresh depth image."""
+        depth, pos, dirs = self._depth()
+        valid = depth > 0.0
+        return pos + dirs[valid] * (depth[valid] / self._zcos[valid])[:, None]
+
+    def camera_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position (3,) and rotation (3, 3) of the depth camera in the world (looks along -z)."""
+        if self._cam < 0:
+            raise CapabilityError(f"{self.spec.name} has no depth camera")
+        return (
+            self.data.cam_xpos[self._cam].copy(),
+            self.data.cam_xmat[self._cam].reshape(3, 3).copy(),
+        )

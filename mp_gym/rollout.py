@@ -1,0 +1,212 @@
+"""Run a whole ASM on an embodiment in physics: ``mp_gym.run_asm`` and ``mp-gym run``.
+
+The world is built from the ASM's ``<environment>`` (what the plan believes) unless a registered
+task scene is named. With a seed, the real objects stand a little off the believed poses (a
+perception error of ``pose_noise`` metres, uniform per axis on the table plane), so seeds differ
+as real trials do.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from mp_gym.asm import ASM, load_asm
+from mp_gym.errors import ASMError, BindingError, MpGymError, TranslationError
+from mp_gym.execution import Budget, Trace, run_fsm
+from mp_gym.translation import translate
+
+
+@dataclass
+class Session:
+    """A robot in a compiled world, ready to run FSMs: what ``run_asm`` and the envs share."""
+
+    embodiment: str
+    model: object
+    data: object
+    info: object
+    robot: object
+    plant: object
+    factory_options: dict
+
+    def factory(self):
+        from mp_gym import embodiments
+
+        return embodiments.module(self.embodiment).Factory(self.robot, **self.factory_options)
+
+
+def make_session(
+    embodiment: str,
+    *,
+    objects=(),
+    primitives=(),
+    box: bool = False,
+    tray: bool = False,
+    seed: int | None = 0,
+    control_period: float = 0.01,
+    noise=None,
+    factory_options: Mapping | None = None,
+) -> Session:
+    """Compile a world with the robot at its home keyframe and wrap it for execution."""
+    import mujoco
+
+    from mp_gym import embodiments
+    from mp_gym.paths import asset_path
+    from mp_gym.robot.plant import RobotPlant
+    from mp_gym.robot.robot import Robot, SensorNoise
+    from mp_gym.robot.world import build_world
+
+    spec = embodiments.module(embodiment).SPEC
+    model, info = build_world(
+        asset_path(spec.scene_xml), objects, box=box, tray=tray, primitives=primitives
+    )
+    data = mujoco.MjData(model)
+    key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, spec.home_key)
+    mujoco.mj_resetDataKeyframe(model, data, key)
+    mujoco.mj_forward(model, data)
+    rng = np.random.default_rng(seed)
+    robot = Robot(
+        model,
+        data,
+        spec,
+        control_period=control_period,
+        noise=noise if noise is not None else SensorNoise(),
+        rng=rng,
+    )
+    plant = RobotPlant(robot)
+    return Session(embodiment, model, data, info, robot, plant, dict(factory_options or {}))
+
+
+def world_of(asm: ASM, rng: np.random.Generator | None, pose_noise: float):
+    """Objects and obstacles of the ASM's environment for :func:`make_session`."""
+    from mp_gym.robot.world import ObjectPlacement, PrimitiveObject, available_objects
+
+    library = set(available_objects())
+    objects, primitives = [], []
+    for item in asm.environment:
+        x, y, z = item.position
+        if item.role == "object" and rng is not None and pose_noise > 0:
+            dx, dy = rng.uniform(-pose_noise, pose_noise, 2)
+            x, y = x + dx, y + dy
+        if item.role == "object" and item.model in library:
+            objects.append(ObjectPlacement(item.model, (float(x), float(y)), name=item.name))
+        else:
+            primitives.append(
+                PrimitiveObject(
+                    item.name,
+                    item.shape,
+                    tuple(item.size),
+                    mass=item.mass or 0.1,
+                    pos=(float(x), float(y), z),
+                    static=item.role == "obstacle",
+                )
+            )
+    return objects, primitives
+
+
+def _error_trace(asm_name: str, embodiment: str, kind: str, exc: MpGymError) -> Trace:
+    trace = Trace(asm_name, embodiment)
+    trace.error = {"kind": kind, "message": str(exc)}
+    return trace
+
+
+def _error_kind(exc: MpGymError) -> str:
+    if isinstance(exc, ASMError):
+        parse_words = (
+            "malformed XML",
+            "not allowed",
+            "compressed",
+            "not UTF-8",
+            "larger than",
+            "cannot read",
+            "nested deeper",
+            "attributes;",
+            "elements",
+        )
+        return "parse" if any(w in exc.reason for w in parse_words) else "validation"
+    if isinstance(exc, BindingError):
+        return "binding"
+    return "translation"
+
+
+def run_asm(
+    source: str | os.PathLike | ASM,
+    embodiment: str,
+    *,
+    scene: str | None = None,
+    seed: int | None = 0,
+    bindings: Mapping[str, tuple[float, float, float]] | None = None,
+    pose_noise: float = 0.01,
+    budget: Budget | None = None,
+    video: str | os.PathLike | None = None,
+    on_tick: Callable | None = None,
+    factory_options: Mapping | None = None,
+) -> Trace:
+    """Translate ``source`` for ``embodiment`` and execute it in physics.
+
+    Invalid input (parse, validation, binding, translation errors) returns a trace with
+    ``outcome == "error"`` and nothing simulated; otherwise the outcome is ``success`` or
+    ``failure`` as the terminal state reached says.
+    """
+    from mp_gym import embodiments
+
+    name = Path(source).stem if not isinstance(source, ASM) else source.name
+    try:
+        asm = source if isinstance(source, ASM) else load_asm(source)
+        name = asm.name
+        embodiments.check_translatable(asm, embodiment)  # before anything is compiled
+        translate(asm, embodiments.factory(embodiment), bindings)
+    except MpGymError as exc:
+        return _error_trace(name, embodiment, _error_kind(exc), exc)
+    rng = np.random.default_rng(seed) if seed is not None else None
+    if scene is not None:
+        from mp_gym.envs.scenes import scene_session
+
+        session = scene_session(scene, embodiment, seed=seed, factory_options=factory_options)
+    else:
+        objects, primitives = world_of(asm, rng, pose_noise)
+        session = make_session(
+            embodiment,
+            objects=objects,
+            primitives=primitives,
+            seed=seed,
+            factory_options=factory_options,
+        )
+    fsm = translate(asm, session.factory(), bindings)
+    recorder = None
+    if video is not None:
+        from mp_gym.video import VideoRecorder
+
+        recorder = VideoRecorder(session.model, session.data, video)
+    ticker = _chain(on_tick, recorder.on_tick if recorder else None)
+    wall = time.perf_counter()
+    try:
+        trace = run_fsm(fsm, session.plant, budget=budget or Budget(), on_tick=ticker)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    trace.error = None
+    trace.wall_time = round(time.perf_counter() - wall, 4)
+    return trace
+
+
+def _chain(*callbacks):
+    active = [c for c in callbacks if c is not None]
+    if not active:
+        return None
+    if len(active) == 1:
+        return active[0]
+
+    def both(context, state):
+        for callback in active:
+            callback(context, state)
+
+    return both
+
+
+__all__ = ["Session", "TranslationError", "make_session", "run_asm", "world_of"]
