@@ -15,7 +15,7 @@ from mp_gym.robot.robot import Robot, orientation_error
 from mp_gym.robot.world import ObjectPlacement, PrimitiveObject, build_world
 
 SCENE = asset_path("melfa/scene.xml")
-TOUCH = [f"touch_{side}_{i}" for side in ("left", "right") for i in range(6)]
+TOUCH = [f"touch_{side}_{i}" for side in ("left", "right") for i in range(9)]
 
 
 def down(yaw: float = 0.0) -> np.ndarray:
@@ -31,7 +31,7 @@ def warnings(data: mujoco.MjData) -> dict[str, int]:
 
 
 def touch(model: mujoco.MjModel, data: mujoco.MjData, side: str) -> float:
-    return float(sum(data.sensor(f"touch_{side}_{i}").data[0] for i in range(6)))
+    return float(sum(data.sensor(f"touch_{side}_{i}").data[0] for i in range(9)))
 
 
 def home(model: mujoco.MjModel) -> mujoco.MjData:
@@ -57,9 +57,9 @@ def test_scene_idles_two_seconds_without_warnings(model: mujoco.MjModel) -> None
 
 def test_counts_names_and_options(model: mujoco.MjModel) -> None:
     assert (model.nq, model.nv, model.nu) == (8, 8, 7)  # 6 arm hinges + 2 coupled jaw slides
-    assert model.nsensor == 12
+    assert model.nsensor == 18
     assert [model.sensor(i).name for i in range(model.nsensor)] == TOUCH
-    assert all(model.sensor(i).type[0] == mujoco.mjtSensor.mjSENS_TOUCH for i in range(12))
+    assert all(model.sensor(i).type[0] == mujoco.mjtSensor.mjSENS_TOUCH for i in range(18))
     for i in range(1, 7):
         assert model.joint(f"arm_joint{i}").jntid[0] >= 0
         assert model.actuator(f"arm_act{i}").trnid[0] == model.joint(f"arm_joint{i}").id
@@ -73,7 +73,7 @@ def test_counts_names_and_options(model: mujoco.MjModel) -> None:
     assert int(opt.cone) == int(mujoco.mjtCone.mjCONE_ELLIPTIC)
     assert opt.impratio == pytest.approx(10.0)
     assert opt.noslip_iterations == 4
-    lo, hi = model.actuator("hand_act_jaws").ctrlrange
+    lo = model.actuator("hand_act_jaws").ctrlrange[0]
     assert lo < model.joint("hand_jaw_left").range[0]  # closed target past the closed stop
     assert model.actuator("hand_act_jaws").forcerange[1] == pytest.approx(200.0)
 
@@ -91,8 +91,7 @@ def test_spec_names_exist(model: mujoco.MjModel) -> None:
     assert robot.hand.kind == "parallel_jaw"
     assert not robot.sensors.has_wrench
     assert "slide" not in SPEC.capabilities and "wrist_ft" not in SPEC.capabilities
-    lo, hi = robot.hand.aperture_range("open")
-    assert hi >= 0.080
+    assert robot.hand.aperture_range("open")[1] >= 0.080
 
 
 def test_pressing_a_jaw_pad_raises_its_touch() -> None:
@@ -109,9 +108,10 @@ def test_pressing_a_jaw_pad_raises_its_touch() -> None:
     mujoco.mj_step(model, data, 300)
     assert touch(model, data, "left") > 5.0
     assert touch(model, data, "right") == 0.0
-    # the block covers the upper 2 rows of the pad (base side): its tip row stays silent
-    rows = [data.sensor(f"touch_left_{i}").data[0] for i in range(6)]
-    assert rows[4] + rows[5] < 0.05 * sum(rows)
+    # the block covers the pad's base half (rows 0-1; the tcp is at the pad's middle): the tip
+    # row (sites 6-8) stays silent
+    cells = [data.sensor(f"touch_left_{i}").data[0] for i in range(9)]
+    assert sum(cells[6:]) == 0.0 and sum(cells[:3]) > 0.0
     assert warnings(data) == {}
 
 
@@ -190,7 +190,7 @@ def test_top_grasp_lifts_20cm_by_friction(kind: str) -> None:
     rot = down()
 
     robot.hand.preshape("open")
-    _move(robot, grasp + [0, 0, 0.12], rot)
+    _move(robot, grasp + np.array([0.0, 0.0, 0.12]), rot)
     _move(robot, grasp, rot)
     robot.hand.close()
     for _ in range(200):
@@ -199,7 +199,7 @@ def test_top_grasp_lifts_20cm_by_friction(kind: str) -> None:
             break
     assert all(robot.hand.in_contact().values())
     z0 = data.site_xpos[obj.site_id][2]
-    _move(robot, grasp + [0, 0, 0.20], rot)
+    _move(robot, grasp + np.array([0.0, 0.0, 0.20]), rot)
     _run(robot, 1.0)  # hold it up for a second
 
     lifted = data.site_xpos[obj.site_id][2] - z0

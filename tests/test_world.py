@@ -69,7 +69,7 @@ def test_world_info_locates_objects_box_and_tray(world) -> None:
 
 
 def test_home_keyframe_survives_composition(world) -> None:
-    model, info = world
+    model, _ = world
     plain = mujoco.MjModel.from_xml_path(str(MELFA))
     data = _home(model)
     robot_nq = plain.nq
@@ -162,3 +162,11 @@ def test_set_object_pose_writes_qpos_and_stops_the_object(world) -> None:
     pos, quat = info.object_pose(data, "ball")
     assert pos == pytest.approx([0.1, 0.1, 0.03]) and quat == pytest.approx([1, 0, 0, 0])
     assert not data.qvel[info.object("ball").qvel_adr : info.object("ball").qvel_adr + 6].any()
+
+
+def test_world_info_pickles(world) -> None:
+    import pickle
+
+    _, info = world
+    clone = pickle.loads(pickle.dumps(info))
+    assert clone == info and clone.box == info.box

@@ -22,12 +22,12 @@ _CLOSED = 0.0  # the closed stop: pads 4 mm apart
 
 
 def _jaw(side: str) -> FingerSpec:
-    # touch sites: a 2 (across) x 3 (along the jaw, base to tip) grid over the pad
+    # touch sites: a 3 x 3 grid over the pad, i = 3 * row + column, row 0 at the jaw base
     return FingerSpec(
         name=side,
         actuator="hand_act_jaws",
         joints=(f"hand_jaw_{side}",),
-        touch_sensors=tuple(f"touch_{side}_{i}" for i in range(6)),
+        touch_sensors=tuple(f"touch_{side}_{i}" for i in range(9)),
     )
 
 
@@ -74,8 +74,10 @@ class Factory(BaseFactory):
         return {
             Primitive.MOVE: ("move", lambda s: build_transport(self.robot, s, "move")),
             Primitive.PUSH: ("move", lambda s: build_transport(self.robot, s, "move")),
-            Primitive.TRANSPORT: ("transport",
-                                  lambda s: build_transport(self.robot, s, "transport")),
+            Primitive.TRANSPORT: (
+                "transport",
+                lambda s: build_transport(self.robot, s, "transport"),
+            ),
             Primitive.PLACE: ("place", lambda s: build_place(self.robot, s)),
             Primitive.GRASP: ("grasp", self._grasp),
             Primitive.RELEASE: ("release", lambda s: build_release(self.robot, s)),

@@ -31,6 +31,14 @@ EVENTS = tuple(Event)
 _HOLDING = (Primitive.TRANSPORT, Primitive.PLACE, Primitive.MOVE, Primitive.PUSH)
 
 
+def _entry(step) -> dict | None:
+    if step is None:
+        return None
+    entry = dict(step.__dict__)
+    entry.pop("wall_time", None)
+    return entry
+
+
 class PrimitiveEnv(gym.Env):
     """Base environment over one embodiment. See the task classes for their specs.
 
@@ -45,6 +53,8 @@ class PrimitiveEnv(gym.Env):
         width, height: rendered frame size; depth_shape: (H, W) of the depth observation.
     """
 
+    #: Attributes that change during an episode and travel with a pickled env.
+    _episode_state: ClassVar[tuple[str, ...]] = ("_last_event",)
     metadata: ClassVar[dict] = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
 
     def __init__(
@@ -239,7 +249,8 @@ class PrimitiveEnv(gym.Env):
             "controller": controller,
             "physics_steps": steps,
             "sim_time": sim_time,
-            "trace": step.__dict__ if step is not None else None,
+            # the step's trace entry, less its wall time (info must be deterministic)
+            "trace": _entry(step),
             "detail": detail,
             "reward_terms": terms,
             **self._task_info(),
@@ -280,7 +291,9 @@ class PrimitiveEnv(gym.Env):
         size = mujoco.mj_stateSize(self.model, mujoco.mjtState.mjSTATE_INTEGRATION)
         state = np.empty(size)
         mujoco.mj_getState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
-        return {"kwargs": self._task_kwargs(), "physics": state, "rng": self._np_random}
+        episode = {k: getattr(self, k) for k in self._episode_state}
+        return {"kwargs": self._task_kwargs(), "physics": state, "rng": self._np_random,
+                "episode": episode}
 
     def __setstate__(self, saved):
         import mujoco
@@ -292,6 +305,9 @@ class PrimitiveEnv(gym.Env):
         mujoco.mj_forward(self.model, self.data)
         self.robot.reset()
         self._np_random = saved["rng"]
+        self.robot.rng = self.robot.sensors.rng = self._np_random
+        for key, value in saved["episode"].items():
+            setattr(self, key, value)
 
     def _task_kwargs(self) -> dict:
         return dict(self._init_kwargs)

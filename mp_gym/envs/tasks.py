@@ -62,6 +62,8 @@ class BoxEmptyEnv(PrimitiveEnv):
         See :class:`PrimitiveEnv` for the rest.
     """
 
+    _episode_state = (*PrimitiveEnv._episode_state, "_delivered")
+
     def __init__(
         self,
         embodiment: str = "tombatossals",
@@ -165,6 +167,8 @@ class GraspRobustnessEnv(PrimitiveEnv):
         lift_height: metres above the table that count as lifted.
     """
 
+    _episode_state = (*PrimitiveEnv._episode_state, "approach", "_success", "_lost")
+
     def __init__(
         self,
         embodiment: str = "tombatossals",
@@ -256,6 +260,8 @@ class PushPickEnv(PrimitiveEnv):
     truncated   registration's ``max_episode_steps`` (20)
     ==========  ============================================================================
     """
+
+    _episode_state = (*PrimitiveEnv._episode_state, "_cleared", "_delivered")
 
     def __init__(
         self,

@@ -145,7 +145,7 @@ class Hand:
         self._acts = as_index(self._act)
         self._facts = as_index(self._fact)
         self._touch_idx = as_index(self._touch_adr)
-        self._finger_of_touch = owner
+        self._force = np.zeros(nf)
         self._fingers_of_act = [
             [k for k, f in enumerate(spec.fingers) if f.actuator == n] for n in names[: self._nfa]
         ]
@@ -346,11 +346,8 @@ class Hand:
             if closing:
                 length = d.actuator_length[self._facts].tolist()
                 if not self._saturate:
-                    force = [0.0] * len(self.spec.fingers)
-                    for f, x in zip(
-                        self._finger_of_touch, d.sensordata[self._touch_idx].tolist(), strict=True
-                    ):
-                        force[f] += x
+                    np.dot(self._touch_sum, d.sensordata[self._touch_idx], out=self._force)
+                    force = self._force.tolist()
                     thr = self.contact_threshold
                     for k, fingers in enumerate(self._fingers_of_act):
                         if not self._frozen[k] and all(force[f] > thr for f in fingers):

@@ -16,7 +16,6 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from types import MappingProxyType
 
 import mujoco
 import numpy as np
@@ -416,8 +415,8 @@ def _world_info(
     }
     return WorldInfo(
         robot_scene=robot_scene,
-        objects=MappingProxyType(objects),
-        obstacles=MappingProxyType(obstacles),
+        objects=objects,
+        obstacles=obstacles,
         box=_region(model, data, "box") if box else None,
         tray=_region(model, data, "tray") if tray else None,
     )

@@ -24,8 +24,9 @@
               friction="1 0.005 0.0001" priority="1" solref="0.005 1" solimp="0.95 0.99 0.001"/>
       </default>
       <default class="touch">
-        <!-- a 2 x 3 grid slightly larger than the pad face, so contacts at its edges count -->
-        <site type="box" size="0.006 0.004 0.0069" group="4" rgba="0 1 0 0.3"/>
+        <!-- a 3 x 3 grid tiling the pad face without overlap (a contact counts once), its outer
+             cells 0.5 mm beyond the pad's edges so that edge contacts count -->
+        <site type="box" group="4" rgba="0 1 0 0.3"/>
       </default>
       <default class="arm_servo">
         <position forcerange="-150 150"/>
@@ -74,31 +75,41 @@
                   <site name="tcp" pos="0 0 0.14" quat="0 0 0 1" size="0.006"/>
                   <body name="hand_jaw_left_link" pos="0 0.002 0.07" gravcomp="1">
                     <inertial pos="0 0.008 0.045" mass="0.12" diaginertia="3e-5 3e-5 1e-5"/>
-                    <joint name="hand_jaw_left" type="slide" axis="0 1 0" range="0 0.042" armature="0.01" damping="2"/>
+                    <joint name="hand_jaw_left" type="slide" axis="0 1 0" range="0 0.042" armature="0.01" damping="2"
+                           solreflimit="0.004 1" solimplimit="0.95 0.99 0.001"/>
                     <geom class="collision" type="box" size="0.012 0.004 0.045" pos="0 0.007 0.045"/>
                     <geom class="visual" type="box" size="0.012 0.004 0.045" pos="0 0.007 0.045" rgba="0.6 0.6 0.6 1"/>
                     <geom name="pad_left" class="pad" size="0.011 0.0015 0.02" pos="0 0.0015 0.07"/>
                     <geom class="visual" type="box" size="0.011 0.0015 0.02" pos="0 0.0015 0.07" rgba="0.1 0.1 0.1 1"/>
-                    <site name="touch_left_0" class="touch" pos="-0.0055 0 0.0567"/>
-                    <site name="touch_left_1" class="touch" pos="0.0055 0 0.0567"/>
-                    <site name="touch_left_2" class="touch" pos="-0.0055 0 0.07"/>
-                    <site name="touch_left_3" class="touch" pos="0.0055 0 0.07"/>
-                    <site name="touch_left_4" class="touch" pos="-0.0055 0 0.0833"/>
-                    <site name="touch_left_5" class="touch" pos="0.0055 0 0.0833"/>
+                    <!-- touch grid: i = 3 * row + column, row 0 at the jaw base, column 0 at -x -->
+                    <site name="touch_left_0" class="touch" pos="-0.007583 0 0.05642" size="0.003917 0.004 0.00692"/>
+                    <site name="touch_left_1" class="touch" pos="0 0 0.05642" size="0.003667 0.004 0.00692"/>
+                    <site name="touch_left_2" class="touch" pos="0.007583 0 0.05642" size="0.003917 0.004 0.00692"/>
+                    <site name="touch_left_3" class="touch" pos="-0.007583 0 0.07" size="0.003917 0.004 0.006667"/>
+                    <site name="touch_left_4" class="touch" pos="0 0 0.07" size="0.003667 0.004 0.006667"/>
+                    <site name="touch_left_5" class="touch" pos="0.007583 0 0.07" size="0.003917 0.004 0.006667"/>
+                    <site name="touch_left_6" class="touch" pos="-0.007583 0 0.08358" size="0.003917 0.004 0.00692"/>
+                    <site name="touch_left_7" class="touch" pos="0 0 0.08358" size="0.003667 0.004 0.00692"/>
+                    <site name="touch_left_8" class="touch" pos="0.007583 0 0.08358" size="0.003917 0.004 0.00692"/>
                   </body>
                   <body name="hand_jaw_right_link" pos="0 -0.002 0.07" gravcomp="1">
                     <inertial pos="0 -0.008 0.045" mass="0.12" diaginertia="3e-5 3e-5 1e-5"/>
-                    <joint name="hand_jaw_right" type="slide" axis="0 -1 0" range="0 0.042" armature="0.01" damping="2"/>
+                    <joint name="hand_jaw_right" type="slide" axis="0 -1 0" range="0 0.042" armature="0.01" damping="2"
+                           solreflimit="0.004 1" solimplimit="0.95 0.99 0.001"/>
                     <geom class="collision" type="box" size="0.012 0.004 0.045" pos="0 -0.007 0.045"/>
                     <geom class="visual" type="box" size="0.012 0.004 0.045" pos="0 -0.007 0.045" rgba="0.6 0.6 0.6 1"/>
                     <geom name="pad_right" class="pad" size="0.011 0.0015 0.02" pos="0 -0.0015 0.07"/>
                     <geom class="visual" type="box" size="0.011 0.0015 0.02" pos="0 -0.0015 0.07" rgba="0.1 0.1 0.1 1"/>
-                    <site name="touch_right_0" class="touch" pos="-0.0055 0 0.0567"/>
-                    <site name="touch_right_1" class="touch" pos="0.0055 0 0.0567"/>
-                    <site name="touch_right_2" class="touch" pos="-0.0055 0 0.07"/>
-                    <site name="touch_right_3" class="touch" pos="0.0055 0 0.07"/>
-                    <site name="touch_right_4" class="touch" pos="-0.0055 0 0.0833"/>
-                    <site name="touch_right_5" class="touch" pos="0.0055 0 0.0833"/>
+                    <!-- touch grid: i = 3 * row + column, row 0 at the jaw base, column 0 at -x -->
+                    <site name="touch_right_0" class="touch" pos="-0.007583 0 0.05642" size="0.003917 0.004 0.00692"/>
+                    <site name="touch_right_1" class="touch" pos="0 0 0.05642" size="0.003667 0.004 0.00692"/>
+                    <site name="touch_right_2" class="touch" pos="0.007583 0 0.05642" size="0.003917 0.004 0.00692"/>
+                    <site name="touch_right_3" class="touch" pos="-0.007583 0 0.07" size="0.003917 0.004 0.006667"/>
+                    <site name="touch_right_4" class="touch" pos="0 0 0.07" size="0.003667 0.004 0.006667"/>
+                    <site name="touch_right_5" class="touch" pos="0.007583 0 0.07" size="0.003917 0.004 0.006667"/>
+                    <site name="touch_right_6" class="touch" pos="-0.007583 0 0.08358" size="0.003917 0.004 0.00692"/>
+                    <site name="touch_right_7" class="touch" pos="0 0 0.08358" size="0.003667 0.004 0.00692"/>
+                    <site name="touch_right_8" class="touch" pos="0.007583 0 0.08358" size="0.003917 0.004 0.00692"/>
                   </body>
                 </body>
               </body>
@@ -124,7 +135,9 @@
     <position name="arm_act6" class="arm_servo" joint="arm_joint6" kp="150" kv="5" inheritrange="1" forcerange="-20 20"/>
     <!-- Jaw servo: q = per-jaw opening (0 closed stop .. 0.042 fully open, 88 mm between pads).
          The closed target -0.1 lies past the stop, so the grip force saturates at forcerange:
-         200 N actuator force = 2 x 100 N pad force, the PG70's rated gripping force (sum of jaws). -->
+         200 N actuator force = 2 x 100 N pad force, the PG70's rated gripping force (sum of jaws).
+         The jaw limits are stiff (solreflimit/solimplimit): with MuJoCo's default soft limits the
+         saturated servo pushed light jaws closing on nothing 16 mm through the closed stop. -->
     <position name="hand_act_jaws" joint="hand_jaw_left" kp="4000" kv="1000" ctrlrange="-0.1 0.042"
               forcerange="-200 200"/>
   </actuator>
@@ -136,12 +149,18 @@
     <touch name="touch_left_3" site="touch_left_3"/>
     <touch name="touch_left_4" site="touch_left_4"/>
     <touch name="touch_left_5" site="touch_left_5"/>
+    <touch name="touch_left_6" site="touch_left_6"/>
+    <touch name="touch_left_7" site="touch_left_7"/>
+    <touch name="touch_left_8" site="touch_left_8"/>
     <touch name="touch_right_0" site="touch_right_0"/>
     <touch name="touch_right_1" site="touch_right_1"/>
     <touch name="touch_right_2" site="touch_right_2"/>
     <touch name="touch_right_3" site="touch_right_3"/>
     <touch name="touch_right_4" site="touch_right_4"/>
     <touch name="touch_right_5" site="touch_right_5"/>
+    <touch name="touch_right_6" site="touch_right_6"/>
+    <touch name="touch_right_7" site="touch_right_7"/>
+    <touch name="touch_right_8" site="touch_right_8"/>
   </sensor>
 
   <keyframe>

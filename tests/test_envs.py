@@ -1,0 +1,132 @@
+"""Every registered environment: the checkers, determinism, pickling, vector envs, masks,
+reward terms, bad actions."""
+
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import mp_gym  # noqa: F401  (registers the envs)
+from mp_gym.envs import ENV_IDS
+from mp_gym.envs.spaces import to_normalised
+from mp_gym.wrappers import FlattenPrimitiveAction
+
+#: The warnings gymnasium's own MuJoCo test suite ignores (unbounded observation components).
+ALLOWED = ("observation space maximum value is infinity",
+           "observation space minimum value is -infinity")
+
+
+def test_six_ids_registered_and_reachable_by_module_prefix():
+    assert set(ENV_IDS) == {f"{t}-{r}-v0" for t in ("BoxEmpty", "GraspRobustness", "PushPick")
+                            for r in ("Tombatossals", "Melfa")}
+    env = gym.make("mp_gym:GraspRobustness-Melfa-v0")
+    assert env.spec.max_episode_steps == 8
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_gymnasium_check_env(env_id):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        env = gym.make(env_id)
+        check_env(env.unwrapped, skip_render_check=True)
+    bad = [str(w.message) for w in caught if not any(a in str(w.message) for a in ALLOWED)]
+    assert bad == []
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_sb3_check_env_on_the_flattened_action_has_no_warning(env_id):
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sb3_check_env(FlattenPrimitiveAction(gym.make(env_id)), warn=True)
+    assert [str(w.message) for w in caught] == []
+
+
+def _random_actions(env, n, seed):
+    space = env.action_space
+    space.seed(seed)
+    return [space.sample() for _ in range(n)]
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_two_instances_are_deterministic_and_rewards_sum(env_id):
+    a, b = gym.make(env_id), gym.make(env_id)
+    obs_a, _ = a.reset(seed=3)
+    obs_b, _ = b.reset(seed=3)
+    np.testing.assert_array_equal(obs_a, obs_b)
+    for action in _random_actions(a, 3, seed=7):
+        out_a, out_b = a.step(action), b.step(action)
+        np.testing.assert_array_equal(out_a[0], out_b[0])
+        assert out_a[1:4] == out_b[1:4]
+        assert out_a[4]["event"] == out_b[4]["event"]
+        assert out_a[1] == pytest.approx(sum(out_a[4]["reward_terms"].values()))
+        assert np.all(np.isfinite(out_a[0]))
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_pickle_round_trip_continues_identically(env_id):
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=5)
+    clone = pickle.loads(pickle.dumps(env))
+    action = {"primitive": 0, "position": np.array([0.2, 0.0, 0.3], np.float32), "movement": 1}
+    np.testing.assert_array_equal(env.step(action)[0], clone.step(action)[0])
+
+
+def test_async_vector_env():
+    envs = gym.make_vec("GraspRobustness-Melfa-v0", num_envs=2, vectorization_mode="async")
+    try:
+        obs, _ = envs.reset(seed=0)
+        assert obs.shape[0] == 2
+        actions = {k: np.stack([v, v]) for k, v in envs.single_action_space.sample().items()}
+        obs, reward, term, trunc, info = envs.step(actions)
+        assert obs.shape[0] == 2 and reward.shape == (2,)
+    finally:
+        envs.close()
+
+
+def test_action_masks_and_unsupported_primitive():
+    env = gym.make("BoxEmpty-Melfa-v0")
+    env.reset(seed=0)
+    mask = env.unwrapped.action_masks()
+    assert mask.tolist() == [True, True, True, True, False, True, True]  # no slide
+    obs, reward, term, trunc, info = env.step({"primitive": 4})
+    assert info["event"] == "hardware_failure" and "slide" in info["detail"]
+    assert info["physics_steps"] == 0 and np.all(np.isfinite(obs))
+    assert FlattenPrimitiveAction(env).action_masks().tolist() == mask.tolist()
+
+
+def test_bad_actions_raise_value_errors_naming_the_space():
+    env = gym.make("GraspRobustness-Tombatossals-v0")
+    env.reset(seed=0)
+    for bad in ({"primitive": 0, "position": [np.nan, 0, 0]}, {"primitive": 0, "position": [1]},
+                {"primitive": "x"}, {"primitve": 1}, [1, 2, 3]):
+        with pytest.raises(ValueError, match="action"):
+            env.step(bad)
+    flat = FlattenPrimitiveAction(env)
+    with pytest.raises(ValueError, match="Box"):
+        flat.step(np.zeros(5, np.float32))
+    with pytest.raises(ValueError, match="finite"):
+        flat.step(np.full(21, np.inf, np.float32))
+    # out of range is clipped, not an error
+    obs, *_ = env.step({"primitive": 0, "position": np.array([5.0, -5.0, 9.0]), "movement": 0})
+    assert np.all(np.isfinite(obs))
+
+
+def test_scripted_grasp_succeeds_on_both_robots():
+    for robot in ("Tombatossals", "Melfa"):
+        env = gym.make(f"GraspRobustness-{robot}-v0")
+        _, info = env.reset(seed=1)
+        target = np.array(info["approach"]["position"])
+        steps = [
+            {"primitive": 0, "position": to_normalised(target), "movement": 0, "preshape": 2},
+            {"primitive": 5, "preshape": 2},
+            {"primitive": 1, "position": to_normalised(target + [0, 0, 0.15]), "movement": 1},
+        ]
+        for action in steps:
+            obs, reward, terminated, truncated, info = env.step(action)
+        assert terminated and info["is_success"] and reward > 0.9, (robot, info)
