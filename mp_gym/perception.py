@@ -6,7 +6,8 @@ the table plane) -> per cluster its centroid and highest point. A top grasp appr
 from ``height`` above its highest point.
 
 Tombatossals reads its head camera; an embodiment without a camera (Melfa) gets the same view from
-a fixed cell camera at the head camera's pose, cast with ``mujoco.mj_multiRay`` as well.
+a fixed Kinect-like cell camera beside the table (clear of both arms), cast with
+``mujoco.mj_multiRay`` as well.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ class Cluster:
 def clusters(
     points: np.ndarray,
     *,
-    lower=(-0.35, -0.3, 0.004),
+    lower=(-0.28, -0.3, 0.004),
     upper=(0.35, 0.3, 0.25),
     cell: float = 0.01,
     min_points: int = 8,
@@ -98,15 +99,16 @@ def cell_camera_cloud(
     model,
     data,
     *,
-    pos=(-0.45, 0.0, 0.75),
-    look_at=(0.05, 0.0, 0.0),
+    pos=(0.15, -0.65, 0.85),
+    look_at=(0.0, 0.0, 0.0),
     fovy_deg: float = 45.0,
     width: int = 160,
     height: int = 120,
     depth_std: float = 0.002,
     rng=None,
 ) -> np.ndarray:
-    """A fixed Kinect-like camera over the cell (for embodiments without a head camera)."""
+    """A fixed Kinect-like camera beside the table, clear of the arm's home pose (for
+    embodiments without a head camera)."""
     import mujoco
 
     pos = np.asarray(pos, dtype=float)
@@ -124,8 +126,11 @@ def cell_camera_cloud(
     n = len(dirs)
     geom = np.zeros(n, dtype=np.int32)
     dist = np.zeros(n)
-    # geom groups 0-2 and 3 (collision); robots and objects alike, as a camera sees them
-    mujoco.mj_multiRay(model, data, pos, dirs.ravel(), None, True, -1, geom, dist, None, n, 5.0)
+    from mp_gym.robot.sensors import DEPTH_GEOM_GROUPS
+
+    mujoco.mj_multiRay(
+        model, data, pos, dirs.ravel(), DEPTH_GEOM_GROUPS, True, -1, geom, dist, None, n, 5.0
+    )
     hit = dist >= 0
     if rng is not None and depth_std > 0:
         dist = dist + rng.normal(0.0, depth_std, n)

@@ -1,5 +1,5 @@
-"""Grasp controllers: the robust grasp of Sec. 4.1, the naive grasp of Sec. 5.1, and the parallel
-jaw grasp with force adaptation only (Melfa, Table 5); and the grasp-state detectors.
+"""Grasp controllers: the robust grasp of Sec. 4.1, the naive grasp of Sec. 5.1 and the
+grasp-state detector (Melfa's parallel-jaw grasp is in :mod:`mp_gym.controllers.parallel_grasp`).
 
 Hand frame (the ``tcp`` site): z is the approach direction, x the axis along which the fingers
 oppose each other. Wrenches are the external wrench on the hand, tared at the start of the state.
@@ -273,33 +273,3 @@ class RobustGrasp(_GraspBase):
         self._shift_goal = pos + shift - 0.02 * rot[:, 2]
         self.robot.hand.preshape(self.preshape_name, self.pregrasp_size)
         self._enter("finger_lost")
-
-
-class ParallelGrasp(_GraspBase):
-    """Table 5 (Melfa): move forward until contact, close the jaws, then force adaptation only
-    (squeeze until both jaws read the grip force). Success when the jaws hold the object."""
-
-    kind = "grasp"
-
-    def tick(self) -> None:
-        if self.completed or self.fault:
-            return
-        hand = self.robot.hand
-        if self.phase == "preshape":
-            if self.hand_ready():
-                self.phase = "approach"
-            return
-        if self.phase == "approach":
-            if self.touching() or self.forward_travel() >= self.max_forward:
-                self.robot.arm.stop()
-                hand.close()
-                self.phase = "close"
-            else:
-                self.move_along(self._axis, self.approach_speed)
-            return
-        if self.phase == "close" and hand.is_settled():
-            hand.close(self.adapted_force())
-            self.phase = "force_adaptation"
-            return
-        if self.phase == "force_adaptation" and hand.is_settled():
-            self.finish()

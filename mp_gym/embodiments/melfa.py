@@ -6,7 +6,7 @@ The model is ``envs/assets/melfa/scene.xml``; see its README for the dimensions.
 
 from __future__ import annotations
 
-from mp_gym.controllers.grasp import ParallelGrasp
+from mp_gym.controllers.parallel_grasp import ParallelGrasp
 from mp_gym.embodiments.base import (
     BaseFactory,
     build_place,
