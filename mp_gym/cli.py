@@ -122,13 +122,22 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def _cmd_experiment(args: argparse.Namespace) -> int:
     from mp_gym.experiments.runner import run_experiment
 
-    summary, files = run_experiment(args.name, trials=args.trials, workers=args.workers,
-                                    seed=args.seed, out=args.out, backend=args.backend,
-                                    address=args.address, progress=not args.quiet)
+    summary, files = run_experiment(
+        args.name,
+        trials=args.trials,
+        workers=args.workers,
+        seed=args.seed,
+        out=args.out,
+        backend=args.backend,
+        address=args.address,
+        progress=not args.quiet,
+    )
     for path in files:
         print(f"wrote {path}")
-    print(f"{args.name}: {summary.get('headline', '')} ({summary['wall_time_s']} s wall, "
-          f"{summary['workers']} workers)")
+    print(
+        f"{args.name}: {summary.get('headline', '')} ({summary['wall_time_s']} s wall, "
+        f"{summary['workers']} workers)"
+    )
     return EXIT_OK
 
 
@@ -164,12 +173,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=_cmd_run)
 
     exp = sub.add_parser("experiment", help="run one of the paper's experiments (Sec. 5)")
-    exp.add_argument("name", metavar="NAME",
-                     help="grasp-robustness, box-empty or cross-embodiment")
-    exp.add_argument("--trials", type=int, metavar="N", help="trials per condition "
-                     "(default: the paper's size)")
-    exp.add_argument("--workers", type=int, metavar="N", help="worker processes (default: all "
-                     "cores)")
+    exp.add_argument("name", metavar="NAME", help="grasp-robustness, box-empty or cross-embodiment")
+    exp.add_argument(
+        "--trials", type=int, metavar="N", help="trials per condition (default: the paper's size)"
+    )
+    exp.add_argument(
+        "--workers", type=int, metavar="N", help="worker processes (default: all cores)"
+    )
     exp.add_argument("--seed", type=int, default=0, metavar="S")
     exp.add_argument("--out", metavar="DIR", help="write JSON, markdown and PNG plots here")
     exp.add_argument("--backend", choices=("local", "ray"), default="local")

@@ -9,12 +9,13 @@ import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from mp_gym.experiments import experiment
 from mp_gym.errors import MpGymError
+from mp_gym.experiments import experiment
 
 
-def _pool_map(function: Callable, specs: Sequence[dict], workers: int, progress: bool,
-              label: str) -> list[dict]:
+def _pool_map(
+    function: Callable, specs: Sequence[dict], workers: int, progress: bool, label: str
+) -> list[dict]:
     from tqdm import tqdm
 
     bar = tqdm(total=len(specs), desc=label, unit="trial", disable=not progress, leave=True)
@@ -29,8 +30,9 @@ def _pool_map(function: Callable, specs: Sequence[dict], workers: int, progress:
 
             # fork: workers inherit the imported modules (MuJoCo is not threaded, nothing shared)
             with mp.get_context("fork").Pool(workers) as pool:
-                for i, result in pool.imap_unordered(_indexed, [(function, i, s) for i, s in
-                                                                enumerate(specs)]):
+                for i, result in pool.imap_unordered(
+                    _indexed, [(function, i, s) for i, s in enumerate(specs)]
+                ):
                     results[i] = result
                     bar.update()
     finally:
@@ -43,8 +45,9 @@ def _indexed(job):
     return index, function(spec)
 
 
-def _ray_map(function: Callable, specs: Sequence[dict], address: str | None, progress: bool,
-             label: str) -> list[dict]:
+def _ray_map(
+    function: Callable, specs: Sequence[dict], address: str | None, progress: bool, label: str
+) -> list[dict]:
     try:
         import ray
     except ImportError:
