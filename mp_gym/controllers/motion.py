@@ -59,6 +59,7 @@ class Transport(Controller):
         force_threshold: float | None = None,
         obstacles: Sequence[Obstacle] = (),
         hand_shape=None,
+        hand_first: bool = False,
         kind: str | None = None,
         tolerance: float = 0.004,
         accel: float = 1.0,
@@ -75,6 +76,7 @@ class Transport(Controller):
         self.force_threshold = force_threshold or SAFETY_FORCE
         self.obstacles = obstacles
         self.hand_shape = hand_shape
+        self.hand_first = hand_first
         self.tolerance = tolerance
         self.accel = accel
         self.force = ForceWatch(robot)
@@ -101,9 +103,17 @@ class Transport(Controller):
         self.force.reset()
         self.block.reset()
         self.phase = "transport"
+        if self.hand_first and self.hand_shape is not None:  # e.g. a push: shape, then move
+            self.phase = "hand"
 
     def tick(self) -> None:
         if self.completed or self.fault:
+            return
+        if self.phase == "hand":
+            if self.robot.hand.is_settled():
+                self.force.reset()
+                self.block.reset()
+                self.phase = "transport"
             return
         if self.force.available and self.force.force() >= self.force_threshold:
             if self.stop_on_contact:

@@ -21,7 +21,7 @@ from mp_gym.translation import (
     success_condition,
     timeout_condition,
 )
-from mp_gym.vocabulary import Event, Primitive
+from mp_gym.vocabulary import Event, Preshape, Primitive
 
 #: Default time budgets (s) per primitive when a state gives none.
 DEFAULT_TIMEOUTS = {
@@ -151,16 +151,19 @@ def _motion_kwargs(state: BoundState) -> dict:
     }
 
 
-def build_transport(robot, state: BoundState, kind: str):
+def build_transport(robot, state: BoundState, kind: str, push_shape: Preshape | None = None):
+    """The transport controller (Eq. 3); a push first takes the embodiment's pushing shape."""
     from mp_gym.controllers.motion import Transport
 
     p = state.params
+    pushing = state.primitive is Primitive.PUSH and push_shape is not None
     return Transport(
         robot,
         p["path"],
         p["movement"],
         obstacles=obstacles_of(state),
-        hand_shape=p.get("hand_shape"),
+        hand_shape=push_shape if pushing else p.get("hand_shape"),
+        hand_first=pushing,
         kind=kind,
         **_motion_kwargs(state),
     )

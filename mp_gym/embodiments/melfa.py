@@ -15,7 +15,7 @@ from mp_gym.embodiments.base import (
     grasp_kwargs,
 )
 from mp_gym.robot.spec import FingerSpec, RobotSpec
-from mp_gym.vocabulary import Primitive
+from mp_gym.vocabulary import Preshape, Primitive
 
 _OPEN = 0.042  # per-jaw opening (m) of the jaw servo: 88 mm between the pads
 _CLOSED = 0.0  # the closed stop: pads 4 mm apart
@@ -73,7 +73,11 @@ class Factory(BaseFactory):
     def table(self):
         return {
             Primitive.MOVE: ("move", lambda s: build_transport(self.robot, s, "move")),
-            Primitive.PUSH: ("move", lambda s: build_transport(self.robot, s, "move")),
+            # open jaws would straddle the object: push with them closed (the "hook" shape)
+            Primitive.PUSH: (
+                "move",
+                lambda s: build_transport(self.robot, s, "move", Preshape.HOOK),
+            ),
             Primitive.TRANSPORT: (
                 "transport",
                 lambda s: build_transport(self.robot, s, "transport"),

@@ -20,7 +20,7 @@ from mp_gym.embodiments.base import (
 )
 from mp_gym.errors import ParameterError, choices
 from mp_gym.robot.spec import FingerSpec, RobotSpec
-from mp_gym.vocabulary import Primitive
+from mp_gym.vocabulary import Preshape, Primitive
 
 _SPREAD_SPHERICAL = math.radians(60.0)
 _HOOK = 1.3  # proximal flexion (rad) of the hook preshape: fingers bent into a hook
@@ -99,7 +99,11 @@ class Factory(BaseFactory):
         grasp = "robust_grasp" if self.grasp_controller == "robust" else "naive_grasp"
         return {
             Primitive.MOVE: ("transport", transport("transport")),
-            Primitive.PUSH: ("transport", transport("transport")),
+            # the straight, spread-free fingers make the hand a paddle
+            Primitive.PUSH: (
+                "transport",
+                lambda s: build_transport(self.robot, s, "transport", Preshape.PARALLEL),
+            ),
             Primitive.TRANSPORT: ("transport", transport("transport")),
             Primitive.PLACE: ("place", lambda s: build_place(self.robot, s)),
             Primitive.SLIDE: ("slide", lambda s: build_slide(self.robot, s)),
