@@ -7,6 +7,7 @@ interfaces), :mod:`mp_gym.controllers` (reactive controllers), :mod:`mp_gym.embo
 (Tombatossals, Melfa), :mod:`mp_gym.envs` (Gymnasium environments).
 """
 
+from mp_gym import embodiments
 from mp_gym.asm import ASM, load_asm
 from mp_gym.errors import (
     ASMError,
@@ -16,6 +17,7 @@ from mp_gym.errors import (
     TranslationError,
     UnknownNameError,
 )
+from mp_gym.rollout import run_asm
 from mp_gym.vocabulary import PRIMITIVES, Event, Movement, Preshape, Primitive
 
 __version__ = "0.1.0"
@@ -38,5 +40,7 @@ __all__ = [
     "Primitive",
     "TranslationError",
     "UnknownNameError",
+    "embodiments",
     "load_asm",
+    "run_asm",
 ]

@@ -15,13 +15,18 @@ from mp_gym.envs.spaces import to_normalised
 from mp_gym.wrappers import FlattenPrimitiveAction
 
 #: The warnings gymnasium's own MuJoCo test suite ignores (unbounded observation components).
-ALLOWED = ("observation space maximum value is infinity",
-           "observation space minimum value is -infinity")
+ALLOWED = (
+    "observation space maximum value is infinity",
+    "observation space minimum value is -infinity",
+)
 
 
 def test_six_ids_registered_and_reachable_by_module_prefix():
-    assert set(ENV_IDS) == {f"{t}-{r}-v0" for t in ("BoxEmpty", "GraspRobustness", "PushPick")
-                            for r in ("Tombatossals", "Melfa")}
+    assert set(ENV_IDS) == {
+        f"{t}-{r}-v0"
+        for t in ("BoxEmpty", "GraspRobustness", "PushPick")
+        for r in ("Tombatossals", "Melfa")
+    }
     env = gym.make("mp_gym:GraspRobustness-Melfa-v0")
     assert env.spec.max_episode_steps == 8
     env.close()
@@ -103,8 +108,13 @@ def test_action_masks_and_unsupported_primitive():
 def test_bad_actions_raise_value_errors_naming_the_space():
     env = gym.make("GraspRobustness-Tombatossals-v0")
     env.reset(seed=0)
-    for bad in ({"primitive": 0, "position": [np.nan, 0, 0]}, {"primitive": 0, "position": [1]},
-                {"primitive": "x"}, {"primitve": 1}, [1, 2, 3]):
+    for bad in (
+        {"primitive": 0, "position": [np.nan, 0, 0]},
+        {"primitive": 0, "position": [1]},
+        {"primitive": "x"},
+        {"primitve": 1},
+        [1, 2, 3],
+    ):
         with pytest.raises(ValueError, match="action"):
             env.step(bad)
     flat = FlattenPrimitiveAction(env)
