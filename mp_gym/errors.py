@@ -28,6 +28,7 @@ class ASMError(MpGymError):
         line: 1-based line of the offending element (0 when unknown).
         element: tag of the offending element (``""`` when unknown).
         problems: every problem found, this one first (the parser reports all it can).
+        kind: ``"parse"`` (not readable as safe XML) or ``"validation"`` (schema, semantics).
     """
 
     def __init__(
@@ -38,8 +39,10 @@ class ASMError(MpGymError):
         element: str = "",
         file: str = "<string>",
         problems: list[ASMError] | None = None,
+        kind: str = "validation",
     ) -> None:
         self.reason = reason
+        self.kind = kind
         self.line = line
         self.element = element
         self.file = file

@@ -17,7 +17,14 @@ from pathlib import Path
 import numpy as np
 
 from mp_gym.asm import ASM, load_asm
-from mp_gym.errors import ASMError, BindingError, MpGymError, TranslationError
+from mp_gym.errors import (
+    ASMError,
+    BindingError,
+    MpGymError,
+    TranslationError,
+    UnknownNameError,
+    choices,
+)
 from mp_gym.execution import Budget, Trace, run_fsm
 from mp_gym.translation import translate
 
@@ -117,21 +124,8 @@ def _error_trace(asm_name: str, embodiment: str, kind: str, exc: MpGymError) -> 
 
 def _error_kind(exc: MpGymError) -> str:
     if isinstance(exc, ASMError):
-        parse_words = (
-            "malformed XML",
-            "not allowed",
-            "compressed",
-            "not UTF-8",
-            "larger than",
-            "cannot read",
-            "nested deeper",
-            "attributes;",
-            "elements",
-        )
-        return "parse" if any(w in exc.reason for w in parse_words) else "validation"
-    if isinstance(exc, BindingError):
-        return "binding"
-    return "translation"
+        return exc.kind
+    return "binding" if isinstance(exc, BindingError) else "translation"
 
 
 def run_asm(
@@ -161,6 +155,11 @@ def run_asm(
         name = asm.name
         embodiments.check_translatable(asm, embodiment)  # before anything is compiled
         translate(asm, embodiments.factory(embodiment), bindings)
+        if scene is not None:
+            from mp_gym.envs.scenes import SCENES
+
+            if scene not in SCENES:
+                raise UnknownNameError(choices(scene, list(SCENES), "scene"))
     except MpGymError as exc:
         return _error_trace(name, embodiment, _error_kind(exc), exc)
     rng = np.random.default_rng(seed) if seed is not None else None

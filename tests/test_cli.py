@@ -52,3 +52,26 @@ def test_console_script_never_prints_a_traceback(tmp_path):
     )
     assert result.returncode == 2
     assert result.stderr.startswith(f"{bad}:1:") and "Traceback" not in result.stderr
+
+
+def test_run_exit_codes_and_json_error_kinds(tmp_path, capsys):
+    import json
+
+    from mp_gym.paths import asm_dir
+
+    bad = tmp_path / "dtd.xml"
+    bad.write_text('<!DOCTYPE x><statemachine name="a"/>')
+    assert main(["run", str(bad), "--embodiment", "melfa", "--json"]) == 2
+    assert json.loads(capsys.readouterr().out)["error"]["kind"] == "parse"
+    slide = str(asm_dir() / "slide_flat.xml")
+    assert main(["run", slide, "--embodiment", "melfa", "--json"]) == 2
+    error = json.loads(capsys.readouterr().out)["error"]
+    assert error["kind"] == "translation" and "slide_object" in error["message"]
+    grasp = str(asm_dir() / "grasp_lift.xml")
+    assert main(["run", grasp, "--embodiment", "tombatossals", "--set", "x=1"]) == 2
+    assert "expected PARAM=x,y,z" in capsys.readouterr().err
+    assert main(["run", grasp, "--embodiment", "tombatossals", "--scene", "nowhere"]) == 2
+    assert "unknown scene 'nowhere'" in capsys.readouterr().err
+    assert main(["run", grasp, "--embodiment", "tombatossals", "--json"]) == 0
+    trace = json.loads(capsys.readouterr().out)
+    assert trace["outcome"] == "success" and trace["steps"][2]["controller"].endswith("grasp")

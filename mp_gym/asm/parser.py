@@ -55,6 +55,10 @@ _DECLARATION = re.compile(r"<!(DOCTYPE|ENTITY|ELEMENT|ATTLIST)", re.IGNORECASE)
 _COMPRESSED_MAGIC = (b"\x1f\x8b", b"BZh", b"\xfd7zXZ", b"PK\x03\x04", b"\x28\xb5\x2f\xfd")
 
 
+def _parse_error(reason: str, **kwargs) -> ASMError:
+    return ASMError(reason, kind="parse", **kwargs)
+
+
 def _secure_parser() -> etree.XMLParser:
     return etree.XMLParser(
         resolve_entities=False,
@@ -79,23 +83,23 @@ def _read_source(source: str | bytes | os.PathLike) -> tuple[bytes, str]:
         with path.open("rb") as handle:
             data = handle.read(MAX_BYTES + 1)
     except OSError as exc:
-        raise ASMError(f"cannot read the file: {exc.strerror or exc}", file=str(path)) from None
+        raise _parse_error(f"cannot read the file: {exc.strerror or exc}", file=str(path)) from None
     return data, str(path)
 
 
 def _safe_tree(data: bytes) -> etree._Element:
     if len(data) > MAX_BYTES:
-        raise ASMError(f"input larger than the limit of {MAX_BYTES} bytes; an ASM is a few KiB")
+        raise _parse_error(f"input larger than the limit of {MAX_BYTES} bytes; an ASM is a few KiB")
     if data.startswith(_COMPRESSED_MAGIC):
-        raise ASMError("compressed input is not accepted; give the plain XML text")
+        raise _parse_error("compressed input is not accepted; give the plain XML text")
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise ASMError(f"not UTF-8 text (byte {exc.start}); ASM files are UTF-8 XML") from None
+        raise _parse_error(f"not UTF-8 text (byte {exc.start}); ASM files are UTF-8 XML") from None
     found = _DECLARATION.search(text)
     if found:
         line = text.count("\n", 0, found.start()) + 1
-        raise ASMError(
+        raise _parse_error(
             f"'<!{found.group(1)}' is not allowed: ASMs take no DTD and no entity declarations",
             line=line,
         )
@@ -105,14 +109,14 @@ def _safe_tree(data: bytes) -> etree._Element:
         line = exc.lineno or 0
         message = str(exc.msg if hasattr(exc, "msg") else exc)
         message = re.sub(r", line \d+, column \d+$", "", message)
-        raise ASMError(f"malformed XML: {message}", line=line) from None
+        raise _parse_error(f"malformed XML: {message}", line=line) from None
     for count, element in enumerate(root.iter(), start=1):
         if count > MAX_ELEMENTS:
-            raise ASMError(f"more than {MAX_ELEMENTS} elements", line=element.sourceline or 0)
+            raise _parse_error(f"more than {MAX_ELEMENTS} elements", line=element.sourceline or 0)
         if not isinstance(element.tag, str):
-            raise ASMError("entity references are not allowed", line=element.sourceline or 0)
+            raise _parse_error("entity references are not allowed", line=element.sourceline or 0)
         if len(element.attrib) > MAX_ATTRIBUTES:
-            raise ASMError(
+            raise _parse_error(
                 f"{len(element.attrib)} attributes; at most {MAX_ATTRIBUTES} allowed",
                 line=element.sourceline or 0,
                 element=_tag(element),
@@ -126,7 +130,7 @@ def _check_depth(root: etree._Element) -> None:
     while stack:
         element, depth = stack.pop()
         if depth > MAX_DEPTH:
-            raise ASMError(
+            raise _parse_error(
                 f"elements nested deeper than {MAX_DEPTH} levels",
                 line=element.sourceline or 0,
                 element=_tag(element),
