@@ -140,3 +140,21 @@ def test_scripted_grasp_succeeds_on_both_robots():
         for action in steps:
             obs, reward, terminated, truncated, info = env.step(action)
         assert terminated and info["is_success"] and reward > 0.9, (robot, info)
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_a_random_action_episode_runs_to_its_end(env_id):
+    env = gym.make(env_id)
+    env.action_space.seed(11)
+    obs, info = env.reset(seed=11)
+    events, steps = set(), 0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        steps += 1
+        events.add(info["event"])
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+        if terminated or truncated:
+            break
+    assert steps <= env.spec.max_episode_steps
+    assert events <= {"success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure"}
+    env.close()
