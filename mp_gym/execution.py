@@ -203,14 +203,24 @@ def run_state(
     controller.start()
     fired: FsmTransition | None = None
     detail = ""
+    # Each transition's conditions flattened once: the same calls in the same order as nesting
+    # all() per event, without a generator per event and tick.
+    checks = [
+        (transition, tuple(c for conds in transition.conditions for c in conds))
+        for transition in state.transitions
+    ]
+    tick, step = controller.tick, plant.step
     while fired is None:
-        controller.tick()
-        plant.step()
+        tick()
+        step()
         context.elapsed = plant.time - t0
         if on_tick is not None:
             on_tick(context, state)
-        for transition in state.transitions:
-            if all(_holding(conds, context) for conds in transition.conditions):
+        for transition, conditions in checks:
+            for condition in conditions:
+                if not condition(context):
+                    break
+            else:
                 fired = transition
                 break
         if fired is None and (controller.completed or controller.fault):

@@ -55,6 +55,7 @@ class Controller:
         self.fault: str | None = None
         self.phase = ""
         self._twist = np.zeros(6)
+        self._lin, self._ang = self._twist[:3], self._twist[3:]  # views, made once
 
     def start(self) -> None:
         """Begin from the robot's present state."""
@@ -93,34 +94,35 @@ class Controller:
         Returns the position error (m) and the orientation error (rad).
         """
         pos, rot = self.robot.arm.tcp_pose()
-        twist = self._twist
-        np.subtract(pos_target, pos, out=twist[:3])
-        dist = float(np.linalg.norm(twist[:3]))
-        twist[:3] *= gain
+        twist, lin, angular = self._twist, self._lin, self._ang
+        # math.sqrt(x.dot(x)) is np.linalg.norm(x) for a vector, without its per-call overhead
+        np.subtract(pos_target, pos, out=lin)
+        dist = math.sqrt(lin.dot(lin))
+        lin *= gain
         if extra is not None:
-            twist[:3] += extra
-        speed = float(np.linalg.norm(twist[:3]))
+            lin += extra
+        speed = math.sqrt(lin.dot(lin))
         if speed > max_speed:
-            twist[:3] *= max_speed / speed
+            lin *= max_speed / speed
         ang = 0.0
         if rot_target is not None:
-            twist[3:] = orientation_error(rot, rot_target)
-            ang = float(np.linalg.norm(twist[3:]))
-            twist[3:] *= rot_gain
+            angular[:] = orientation_error(rot, rot_target)
+            ang = math.sqrt(angular.dot(angular))
+            angular *= rot_gain
             if ang * rot_gain > max_rot_speed:
-                twist[3:] *= max_rot_speed / (ang * rot_gain)
+                angular *= max_rot_speed / (ang * rot_gain)
         else:
-            twist[3:] = 0.0
+            angular[:] = 0.0
         self.robot.arm.set_twist(twist, "world")
         return dist, ang
 
     def move_along(self, direction_world: np.ndarray, speed: float) -> None:
         """Command a pure translation along a world direction (orientation held)."""
-        twist = self._twist
-        twist[:3] = direction_world
-        twist[:3] *= speed
-        twist[3:] = 0.0
-        self.robot.arm.set_twist(twist, "world")
+        lin = self._lin
+        lin[:] = direction_world
+        lin *= speed
+        self._ang[:] = 0.0
+        self.robot.arm.set_twist(self._twist, "world")
 
 
 class ForceWatch:
@@ -144,7 +146,10 @@ class ForceWatch:
         return self.value
 
     def force(self) -> float:
-        return float(np.linalg.norm(self.read()[:3])) if self.available else 0.0
+        if not self.available:
+            return 0.0
+        f = self.read()[:3]
+        return math.sqrt(f.dot(f))
 
 
 class BlockWatch:
@@ -159,17 +164,19 @@ class BlockWatch:
         self.ticks = ticks
         self.ratio = ratio
         self._last = np.zeros(3)
+        self._moved = np.zeros(3)
         self._count = 0
 
     def reset(self) -> None:
-        self._last[:] = self.robot.arm.tcp_pose()[0]
+        self._last[:] = self.robot.arm.tcp_position()
         self._count = 0
 
     def blocked(self, commanded_speed: float) -> bool:
         """True once the tcp has moved less than ``ratio`` of the commanded distance for
         ``ticks`` control periods in a row."""
-        pos = self.robot.arm.tcp_pose()[0]
-        moved = float(np.linalg.norm(pos - self._last))
+        pos = self.robot.arm.tcp_position()
+        delta = np.subtract(pos, self._last, out=self._moved)
+        moved = math.sqrt(delta.dot(delta))
         self._last[:] = pos
         expected = commanded_speed * self.robot.control_period
         self._count = self._count + 1 if moved < self.ratio * expected else 0

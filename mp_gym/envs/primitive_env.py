@@ -261,10 +261,10 @@ class PrimitiveEnv(gym.Env):
 
     def render(self):
         if self.render_mode == "rgb_array":
-            import mujoco
+            if self._renderer is None:  # headless: EGL even when MUJOCO_GL was not set
+                from mp_gym.video import offscreen_renderer
 
-            if self._renderer is None:
-                self._renderer = mujoco.Renderer(self.model, self._height, self._width)
+                self._renderer = offscreen_renderer(self.model, self._height, self._width)
             self._renderer.update_scene(self.data)
             return self._renderer.render().copy()
         if self.render_mode == "human":
@@ -292,6 +292,7 @@ class PrimitiveEnv(gym.Env):
         state = np.empty(size)
         mujoco.mj_getState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
         episode = {k: getattr(self, k) for k in self._episode_state}
+        episode["plant_clock"] = (self.plant.time, self.plant.physics_steps)
         return {"kwargs": self._task_kwargs(), "physics": state, "rng": self._np_random,
                 "episode": episode}
 
@@ -306,7 +307,9 @@ class PrimitiveEnv(gym.Env):
         self.robot.reset()
         self._np_random = saved["rng"]
         self.robot.rng = self.robot.sensors.rng = self._np_random
-        for key, value in saved["episode"].items():
+        episode = dict(saved["episode"])
+        self.plant.time, self.plant.physics_steps = episode.pop("plant_clock")
+        for key, value in episode.items():
             setattr(self, key, value)
 
     def _task_kwargs(self) -> dict:

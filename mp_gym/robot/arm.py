@@ -10,6 +10,8 @@ preallocated here; the tick itself allocates (almost) nothing.
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -57,7 +59,7 @@ def as_index(ids: np.ndarray) -> slice | np.ndarray:
 def orientation_error(rot: np.ndarray, rot_target: np.ndarray) -> np.ndarray:
     """Rotation vector (3,) in world axes taking ``rot`` to ``rot_target`` (both 3x3 world)."""
     quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(rot_target @ rot.T).ravel())
+    mujoco.mju_mat2Quat(quat, (rot_target @ rot.T).ravel())  # a fresh C-ordered product
     err = np.empty(3)
     mujoco.mju_quat2Vel(err, quat, 1.0)
     return err
@@ -126,7 +128,7 @@ class Arm:
         self._jacp = self._jac_full[:3]  # C-contiguous views that mj_jacSite fills
         self._jacr = self._jac_full[3:]
         self._jac = self._jac_full[:, self._dadr]  # the arm's columns (a view where contiguous)
-        if not isinstance(self._dadr, slice):
+        if not isinstance(self._dadr, slice) or not isinstance(self._qadr, slice):
             raise ParameterError(f"{spec.name}: arm joints must have consecutive dofs, base first")
         self._jjt = np.zeros((6, 6))
         self._damp_eye = np.eye(6) * self._lambda2
@@ -141,6 +143,12 @@ class Arm:
         self._tw_lin, self._tw_ang = self._twist_w[:3], self._twist_w[3:]
         self._hand_frame = False
         self._mode = 0  # 0 hold, 1 twist, 2 joint goal
+        # views into the data, made once: indexing MjData arrays each tick costs more than the math
+        self._q = data.qpos[self._qadr]
+        self._ctrl = data.ctrl[self._act] if isinstance(self._act, slice) else None
+        self._xpos = data.site_xpos[self._site]
+        self._xmat = data.site_xmat[self._site]
+        self._xmat33 = self._xmat.reshape(3, 3)
         self._goal = np.zeros(self.n)
         self._target = np.zeros(self.n)
         self._ik_data: mujoco.MjData | None = None
@@ -153,7 +161,13 @@ class Arm:
         self._target[:] = self.data.qpos[self._qadr]
         self._twist[:] = 0.0
         self._mode = 0
-        self.data.ctrl[self._act] = self._target
+        self._write_ctrl()
+
+    def _write_ctrl(self) -> None:
+        if self._ctrl is not None:
+            self._ctrl[:] = self._target
+        else:
+            self.data.ctrl[self._act] = self._target
 
     def joint_positions(self) -> np.ndarray:
         """Measured arm joint angles (rad), base first."""
@@ -174,10 +188,11 @@ class Arm:
         Read from the last physics step's kinematics (MuJoCo computes them at the start of a step),
         so they lag the joints by one physics step (2 ms).
         """
-        return (
-            self.data.site_xpos[self._site].copy(),
-            self.data.site_xmat[self._site].reshape(3, 3).copy(),
-        )
+        return self._xpos.copy(), self._xmat33.copy()
+
+    def tcp_position(self) -> np.ndarray:
+        """Position (3,) of the tcp in the world frame (as in :meth:`tcp_pose`)."""
+        return self._xpos.copy()
 
     @property
     def moving(self) -> bool:
@@ -198,11 +213,16 @@ class Arm:
         if frame not in ("world", "hand"):
             raise ParameterError(choices(frame, ["world", "hand"], "twist frame"))
         v = np.asarray(v, dtype=float)
-        if v.shape != (6,) or not np.all(np.isfinite(v)):
+        if v.shape != (6,):
+            raise ParameterError(f"twist must be 6 finite numbers, got {v!r}")
+        # sqrt(x.x) is what np.linalg.norm computes, without its per-call overhead; both norms
+        # finite means every entry is, so the full isfinite test runs only when one is not
+        lin_v, ang_v = v[:3], v[3:]
+        lin = math.sqrt(lin_v.dot(lin_v))
+        ang = math.sqrt(ang_v.dot(ang_v))
+        if not (math.isfinite(lin) and math.isfinite(ang)) and not np.isfinite(v).all():
             raise ParameterError(f"twist must be 6 finite numbers, got {v!r}")
         self._twist[:] = v
-        lin = float(np.linalg.norm(v[:3]))
-        ang = float(np.linalg.norm(v[3:]))
         if lin > self.max_linear_speed:
             self._twist[:3] *= self.max_linear_speed / lin
         if ang > self.max_angular_speed:
@@ -242,23 +262,23 @@ class Arm:
             target += self._qdot
             if np.all(np.abs(self._goal - target) < 1e-9):
                 self._mode = 0
-            d.ctrl[self._act] = target
+            self._write_ctrl()
             return
 
         jac = self._jac
         mujoco.mj_jacSite(self.model, d, self._jacp, self._jacr, self._site)
-        tw = self._twist_w
         if self._hand_frame:
-            rot = d.site_xmat[self._site]
-            mujoco.mju_mulMatVec3(self._tw_lin, rot, self._twist_lin)
-            mujoco.mju_mulMatVec3(self._tw_ang, rot, self._twist_ang)
+            tw = self._twist_w
+            mujoco.mju_mulMatVec3(self._tw_lin, self._xmat, self._twist_lin)
+            mujoco.mju_mulMatVec3(self._tw_ang, self._xmat, self._twist_ang)
         else:
-            tw[:] = self._twist
-        q = d.qpos[self._qadr]
+            tw = self._twist  # world axes already: no copy
+        q = self._q
         z = self._z
         # null-space pull to the rest posture: qdot = J+ (v - J z) + z, J+ = J^T (J J^T + l^2 I)^-1
         np.subtract(self.rest, q, out=z)
-        z *= self._null_gain
+        if self._null_gain != 1.0:  # z * 1.0 is z: skip the call at the default gain
+            z *= self._null_gain
         b = self._b
         np.dot(jac, z, out=b)
         np.subtract(tw, b, out=b)
@@ -284,7 +304,7 @@ class Arm:
         np.minimum(target, buf, out=target)
         np.subtract(q, self._max_lead, out=buf)
         np.maximum(target, buf, out=target)
-        d.ctrl[self._act] = target
+        self._write_ctrl()
 
     # -- kinematics -------------------------------------------------------------------------------
 

@@ -4,7 +4,9 @@ Every hand actuator is a position servo. Its target ramps towards a goal at a bo
 control tick. Closing (measured facts in DESIGN.md):
 
 - ``three_finger``: a finger's target advances at the closing speed until the finger's touch
-  reading passes the contact threshold; then the target freezes at the contact angle plus a
+  reading on its grasp pads (``FingerSpec.grasp_sensors``, default all its touch sensors; a pad
+  over the fingertip's end that rests on the table does not stop it) passes the contact
+  threshold; then the target freezes at the contact angle plus a
   squeeze that gives the requested grip force (force x lever arm / servo stiffness). The target
   never leads the measured angle by more than ``max_lead``, so a finger blocked where it has no
   touch sensor (proximal link) stalls with a bounded force and counts as settled.
@@ -26,6 +28,11 @@ from mp_gym.errors import ParameterError, choices
 from mp_gym.robot.arm import as_index, name_id
 from mp_gym.robot.spec import RobotSpec
 from mp_gym.vocabulary import PRESHAPE_ALIASES, Preshape
+
+
+def _view(array: np.ndarray, index) -> np.ndarray | None:
+    """``array[index]`` as a view made once, where ``index`` is a slice (a fancy index copies)."""
+    return array[index] if isinstance(index, slice) else None
 
 
 class Hand:
@@ -119,6 +126,20 @@ class Hand:
         nf = len(spec.fingers)
         self._touch_sum = np.zeros((nf, len(adr)))  # finger x sensor, 1 where it owns it
         self._touch_sum[owner, np.arange(len(adr))] = 1.0
+        # the sensors that stop a closing finger: its grasp pads (spec), else all of its own
+        self._grip_sum = np.zeros_like(self._touch_sum)
+        column = 0
+        for k, f in enumerate(spec.fingers):
+            unknown = set(f.grasp_sensors) - set(f.touch_sensors)
+            if unknown:
+                raise ParameterError(
+                    f"{spec.name}: finger '{f.name}' grasp sensors {sorted(unknown)} are not "
+                    "among its touch sensors"
+                )
+            for s in f.touch_sensors:
+                grips = not f.grasp_sensors or s in f.grasp_sensors
+                self._grip_sum[k, column] = 1.0 if grips else 0.0
+                column += 1
         # finger actuator k needs all its fingers in contact: count of fingers per actuator
         self._act_fingers = np.zeros((self._nfa, nf))
         for k, f in enumerate(spec.fingers):
@@ -146,6 +167,16 @@ class Hand:
         self._facts = as_index(self._fact)
         self._touch_idx = as_index(self._touch_adr)
         self._force = np.zeros(nf)
+        # views into the data, made once where the indices are contiguous (None: index each time)
+        self._ctrl_v = _view(data.ctrl, self._acts)
+        self._vel_v = _view(data.actuator_velocity, self._acts)
+        self._len_v = _view(data.actuator_length, self._facts)
+        self._touch_v = _view(data.sensordata, self._touch_idx)
+        self._finger_names = [f.name for f in spec.fingers]
+        # the aperture's pad sites as index arrays: the thumb's, the others' (finger x site)
+        sizes = {len(t) for t in self._touch_sites}
+        self._thumb_sites = self._touch_sites[-1]
+        self._other_sites = np.array(self._touch_sites[:-1]) if nf > 1 and len(sizes) == 1 else None
         self._fingers_of_act = [
             [k for k, f in enumerate(spec.fingers) if f.actuator == n] for n in names[: self._nfa]
         ]
@@ -208,6 +239,18 @@ class Hand:
         sites = self._touch_sites
         if len(sites) == 1:
             return 0.0
+        others = self._other_sites
+        if others is not None:
+            # as np.mean over the fingers and np.linalg.norm per site pair compute it (the
+            # same sums in the same order); min of sqrt = sqrt of min, sqrt being monotone
+            if len(others) == 1:
+                mean = xpos[others[0]]  # the mean of one finger is itself
+            else:
+                mean = xpos[others].sum(axis=0)
+                mean /= len(others)
+            diff = xpos[self._thumb_sites] - mean
+            diff *= diff
+            return float(np.sqrt(diff.sum(axis=1).min()))
         if len({s.size for s in sites}) > 1:
             c = [xpos[s].mean(axis=0) for s in sites]
             return float(np.linalg.norm(c[-1] - np.mean(c[:-1], axis=0)))
@@ -336,6 +379,20 @@ class Hand:
 
     # -- control tick -----------------------------------------------------------------------------
 
+    def _lengths(self) -> list[float]:
+        v = self._len_v
+        return (v if v is not None else self.data.actuator_length[self._facts]).tolist()
+
+    def _touch(self) -> np.ndarray:
+        v = self._touch_v
+        return v if v is not None else self.data.sensordata[self._touch_adr]
+
+    def _write_ctrl(self) -> None:
+        if self._ctrl_v is not None:
+            self._ctrl_v[:] = self._t
+        else:
+            self.data.ctrl[self._acts] = self._t
+
     def tick(self, dt: float) -> None:
         """Advance the actuator targets by one control period ``dt`` (s); write them to ``ctrl``."""
         d = self.data
@@ -344,9 +401,9 @@ class Hand:
             moved = False
             closing = self._closing
             if closing:
-                length = d.actuator_length[self._facts].tolist()
+                length = self._lengths()
                 if not self._saturate:
-                    np.dot(self._touch_sum, d.sensordata[self._touch_idx], out=self._force)
+                    np.dot(self._grip_sum, self._touch(), out=self._force)
                     force = self._force.tolist()
                     thr = self.contact_threshold
                     for k, fingers in enumerate(self._fingers_of_act):
@@ -370,12 +427,13 @@ class Hand:
                     t[i] = ti
                     moved = True
             if moved:
-                d.ctrl[self._acts] = t
+                self._write_ctrl()
             elif not closing:
                 self._ramping = False
         tol = self._settle_velocity
-        v = d.actuator_velocity[self._acts]
-        if v.max() < tol and v.min() > -tol:
+        v = self._vel_v if self._vel_v is not None else d.actuator_velocity[self._acts]
+        # all within (-tol, tol), as max < tol and min > -tol (NaN fails both ways)
+        if all(-tol < x < tol for x in v.tolist()):
             self._still += 1
         else:
             self._still = 0
@@ -392,7 +450,7 @@ class Hand:
             return False
         t, g = self._t, self._g
         if self._closing:
-            length = self.data.actuator_length[self._facts].tolist()
+            length = self._lengths()
             for k in range(self._nfa):
                 stalled = abs(t[k] - length[k]) >= 0.9 * self._max_lead
                 if not (t[k] == g[k] or self._frozen[k] or stalled or self._saturate):
@@ -414,15 +472,14 @@ class Hand:
 
     def finger_forces(self) -> dict[str, float]:
         """Total touch reading (N) per finger, noise-free: what the hand's own servo loop sees."""
-        force = self._touch_sum @ self.data.sensordata[self._touch_adr]
-        return {f.name: float(force[k]) for k, f in enumerate(self.spec.fingers)}
+        force = self._touch_sum @ self._touch()
+        return dict(zip(self._finger_names, force.tolist(), strict=True))
 
     def in_contact(self) -> dict[str, bool]:
         """Whether each finger's touch reading passes the contact threshold."""
-        force = self._touch_sum @ self.data.sensordata[self._touch_adr]
-        return {
-            f.name: bool(force[k] > self.contact_threshold) for k, f in enumerate(self.spec.fingers)
-        }
+        force = self._touch_sum @ self._touch()
+        thr = self.contact_threshold
+        return {name: f > thr for name, f in zip(self._finger_names, force.tolist(), strict=True)}
 
     def aperture(self) -> float:
         """Current opening (m) between the opposing pads (the last finger against the mean of the

@@ -9,6 +9,8 @@ being mistaken for progress.
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -19,6 +21,7 @@ FAULT_WARNINGS = {
     int(mujoco.mjtWarning.mjWARN_BADQPOS): "BADQPOS: positions diverged",
     int(mujoco.mjtWarning.mjWARN_CONTACTFULL): "CONTACTFULL: contact buffer full",
     int(mujoco.mjtWarning.mjWARN_CNSTRFULL): "CNSTRFULL: constraint buffer full",
+    int(mujoco.mjtWarning.mjWARN_BADCTRL): "BADCTRL: NaN or huge actuator command",
 }
 _WARNING_IDS = np.array(sorted(FAULT_WARNINGS))
 
@@ -33,29 +36,46 @@ class RobotPlant:
         self.on_step = on_step  # e.g. a fault injector or a recorder, called after each tick
         self._fault: str | None = None
         self._counts = np.zeros(len(_WARNING_IDS), dtype=np.int64)
+        # A live view of every warning counter: comparing its bytes with the last tick's is the
+        # cheap per-tick test; the fault counters are read one by one only when it changed.
+        self._warnings = robot.data.warning.number
+        self._seen = b""
+        self._qacc = robot.data.qacc
+        self._nstep = robot.physics_steps_per_tick
+        self._tick_time = self._nstep * robot.model.opt.timestep
         self.reset()
 
     def reset(self) -> None:
-        """Forget faults and rebase the warning counters (call after a physics reset)."""
+        """Forget faults, rebase the warning counters and restart the clock (call after a physics
+        reset): an episode's timings then never depend on what ran before it."""
+        self.time = 0.0
+        self.physics_steps = 0
         self._fault = None
         self._counts[:] = self._read_counts()
+        self._seen = self._warnings.tobytes()
 
     def _read_counts(self) -> np.ndarray:
-        warning = self.robot.data.warning
-        return np.array([warning[i].number for i in _WARNING_IDS], dtype=np.int64)
+        return self._warnings[_WARNING_IDS].astype(np.int64)
 
     def step(self) -> None:
-        robot = self.robot
-        robot.step()
-        n = robot.physics_steps_per_tick
-        self.physics_steps += n
-        self.time += n * robot.model.opt.timestep
+        try:
+            self.robot.step()
+        except mujoco.FatalError as exc:  # e.g. the arena overflowed mid-step: the step is lost
+            if self._fault is None:
+                self._fault = f"MuJoCo error: {str(exc).splitlines()[0]}"
+        self.physics_steps += self._nstep
+        self.time += self._tick_time
         if self._fault is None:
-            counts = self._read_counts()
-            if np.any(counts != self._counts):
-                which = int(_WARNING_IDS[np.argmax(counts != self._counts)])
-                self._fault = FAULT_WARNINGS[which]
-            elif not np.isfinite(robot.data.qacc).all():
+            seen = self._warnings.tobytes()
+            if seen != self._seen:
+                self._seen = seen
+                counts = self._read_counts()
+                if np.any(counts != self._counts):
+                    which = int(_WARNING_IDS[np.argmax(counts != self._counts)])
+                    self._fault = FAULT_WARNINGS[which]
+            # qacc @ qacc is finite exactly when every entry is (a square overflows only far
+            # beyond mjMAXVAL, where MuJoCo has already warned BADQACC)
+            if self._fault is None and not math.isfinite(self._qacc @ self._qacc):
                 self._fault = "non-finite accelerations"
         if self.on_step is not None:
             self.on_step(self)

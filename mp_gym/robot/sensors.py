@@ -89,6 +89,15 @@ class Sensors:
             self._v = [np.zeros(3) for _ in range(6)]
             self._ft_std = np.repeat([noise.force_std, noise.torque_std], 3)
             self._ft_noisy = bool(np.any(self._ft_std > 0.0))
+            # views into the data and constants, made once (indexing MjData per call is costly)
+            self._neg_weight = -self._weight
+            self._f_read = data.sensordata[self._fadr : self._fadr + 3]
+            self._t_read = data.sensordata[self._tadr : self._tadr + 3]
+            self._ft_xmat = data.site_xmat[self._ft_site]
+            self._ft_xpos = data.site_xpos[self._ft_site]
+            self._ft_com = data.subtree_com[self._ft_body]
+            self._tcp_xpos = data.site_xpos[self._tcp]
+            self._tcp_xmat = data.site_xmat[self._tcp]
         self._touch_adr = []
         self._touch_site = []
         for f in spec.fingers:
@@ -134,28 +143,26 @@ class Sensors:
             raise ParameterError(choices(frame, ["hand", "world"], "wrench frame"))
         if not self._has_ft:
             return np.zeros(6)
-        d = self.data
-        sd = d.sensordata
         v = self._v  # preallocated 3-vectors
         f_parent, t_parent, arm, force, torque, tmp = v
-        rot = d.site_xmat[self._ft_site]
+        rot = self._ft_xmat
         # the sensor reads the parent's wrench on the hand (site frame, about the site)
-        mujoco.mju_mulMatVec3(f_parent, rot, sd[self._fadr : self._fadr + 3])
-        mujoco.mju_mulMatVec3(t_parent, rot, sd[self._tadr : self._tadr + 3])
-        p = d.site_xpos[self._ft_site]
+        mujoco.mju_mulMatVec3(f_parent, rot, self._f_read)
+        mujoco.mju_mulMatVec3(t_parent, rot, self._t_read)
+        p = self._ft_xpos
         weight = self._weight
-        np.subtract(-weight, f_parent, out=force)
-        np.subtract(d.subtree_com[self._ft_body], p, out=arm)
+        np.subtract(self._neg_weight, f_parent, out=force)
+        np.subtract(self._ft_com, p, out=arm)
         mujoco.mju_cross(tmp, arm, weight)
         np.add(t_parent, tmp, out=torque)
         np.negative(torque, out=torque)
         # refer the torque to the tcp
-        np.subtract(p, d.site_xpos[self._tcp], out=arm)
+        np.subtract(p, self._tcp_xpos, out=arm)
         mujoco.mju_cross(tmp, arm, force)
         torque += tmp
         out = np.empty(6)
         if frame == "hand":
-            rt = d.site_xmat[self._tcp]
+            rt = self._tcp_xmat
             mujoco.mju_mulMatTVec3(out[:3], rt, force)
             mujoco.mju_mulMatTVec3(out[3:], rt, torque)
         else:

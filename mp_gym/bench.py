@@ -1,0 +1,467 @@
+"""Speed of the primitive rollouts against raw MuJoCo: ``mp-gym bench`` and ``baselines/bench.py``.
+
+For every registered env, in its own process (so that its peak RSS is its own):
+
+- a fixed scripted primitive sequence (approach, grasp, lift, carry, place, release, push,
+  slide; what the embodiment cannot execute is left out) from seeded resets;
+- ``env``: physics steps per second inside ``env.step`` (the sum of ``info["physics_steps"]``
+  over the wall time of the step calls: translation, controller ticks, conditions, observations
+  and physics together);
+- ``raw``: while the sequence runs, the plant snapshots the full physics state (``mj_getState``,
+  controls included) every few control ticks; after each step, raw ``mj_step`` of the same model
+  is timed from each snapshot for the ticks up to the next one, controls held;
+- their ratio per repeat (env and raw measured back to back in one process), and its median.
+
+Timings on a shared machine are noisy: the figures are medians over repeats.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: Control ticks between two state snapshots of the raw replay.
+SNAPSHOT_EVERY = 20
+#: The top-level keys of a benchmark's JSON document (the smoke test checks them).
+JSON_KEYS = ("machine", "settings", "envs", "experiments")
+ENV_KEYS = (
+    "env_id",
+    "ratio",
+    "ratios",
+    "env_steps_per_s",
+    "raw_steps_per_s",
+    "physics_steps",
+    "primitives_per_s",
+    "primitives",
+    "make_s",
+    "reset_s",
+    "peak_rss_mb",
+    "deterministic",
+)
+
+
+# -- the scripted sequence -------------------------------------------------------------------------
+
+
+def scripted_actions(env, info: dict) -> list[dict]:
+    """A pick-and-place of the env's first object, then a push and a slide beside it.
+
+    Positions follow the reset (GraspRobustness: its estimated approach), so every primitive
+    does real work; primitives the embodiment lacks (``action_masks``) are left out.
+    """
+    from mp_gym.envs.spaces import to_normalised
+
+    u = env.unwrapped
+    name = u._object_names()[0]
+    pos, _ = u.world.object_pose(u.data, name)
+    if "approach" in info and info["approach"].get("position") is not None:
+        target = np.asarray(info["approach"]["position"], dtype=float)
+    else:
+        target = np.array([pos[0], pos[1], pos[2] + u.world.object(name).extent_upper[2] + 0.06])
+    side = target + [0.0, 0.12, 0.15]
+
+    def at(p):
+        return to_normalised(np.asarray(p, dtype=float))
+
+    sequence = [
+        {"primitive": 0, "position": at(target + [0, 0, 0.10]), "movement": 0, "preshape": 2},
+        {"primitive": 0, "position": at(target), "movement": 1, "preshape": 2},
+        {"primitive": 5, "preshape": 2},
+        {"primitive": 1, "position": at(target + [0, 0, 0.15]), "movement": 1},
+        {"primitive": 1, "position": at(side), "movement": 0},
+        {"primitive": 2, "position": at(side - [0, 0, 0.15]), "movement": 1},
+        {"primitive": 6},
+        {"primitive": 3, "position": at(side + [0.1, 0, -0.1]), "movement": 2},
+        {"primitive": 4, "position": at(side + [0.0, -0.1, -0.1])},
+    ]
+    mask = u.action_masks()
+    return [a for a in sequence if mask[a["primitive"]]]
+
+
+# -- one env ---------------------------------------------------------------------------------------
+
+
+class _RawReplay:
+    """A plant ``on_step`` hook that snapshots the full physics state (``mj_getState``, controls
+    included) every ``every`` control ticks; :meth:`replay` then times raw ``mj_step`` of the same
+    model from each snapshot for the ticks up to the next one, on a data of its own.
+
+    The hook costs one Python call per tick and one ``mj_getState`` per ``every`` ticks (well
+    under 1 % of a tick), a bias against the env side.
+    """
+
+    def __init__(self, model, every: int, nstep: int) -> None:
+        import mujoco
+
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self.size = mujoco.mj_stateSize(model, self.spec)
+        self.every = every
+        self.steps_each = every * nstep
+        self.ticks = 0
+        self.states: list[np.ndarray] = []
+        self.steps = 0
+        self.wall = 0.0
+
+    def __call__(self, plant) -> None:
+        import mujoco
+
+        if self.ticks % self.every == 0:
+            state = np.empty(self.size)
+            mujoco.mj_getState(plant.robot.model, plant.robot.data, state, self.spec)
+            self.states.append(state)
+        self.ticks += 1
+
+    def replay(self) -> None:
+        """Time raw ``mj_step`` from the snapshots taken so far, then forget them."""
+        import mujoco
+
+        model, data, n = self.model, self.data, self.steps_each
+        for state in self.states:
+            mujoco.mj_setState(model, data, state, self.spec)
+            t0 = time.perf_counter()
+            mujoco.mj_step(model, data, n)
+            self.wall += time.perf_counter() - t0
+            self.steps += n
+        self.states.clear()
+
+
+def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, int, float]]:
+    """Reset with ``seed`` and run the scripted sequence: (primitive, steps, wall) per step.
+
+    With ``raw``, its replay runs right after each step: env and raw timed back to back, so
+    that a load change on a shared machine hits both alike."""
+    _, info = env.reset(seed=seed)
+    plant = env.unwrapped.plant
+    plant.on_step = raw
+    records = []
+    try:
+        for action in scripted_actions(env, info):
+            t0 = time.perf_counter()
+            _, _, _, _, info = env.step(action)
+            records.append(
+                (info["primitive"], int(info["physics_steps"]), time.perf_counter() - t0)
+            )
+            if raw is not None:
+                raw.replay()
+    finally:
+        plant.on_step = None
+    return records
+
+
+def bench_env(env_id: str, *, repeats: int = 3, seed: int = 0) -> dict[str, Any]:
+    """Benchmark one env in this process (see the module docstring)."""
+    import gymnasium as gym
+
+    import mp_gym  # noqa: F401  (registers the envs)
+
+    make_s, reset_s = [], []
+    for _ in range(max(1, repeats)):
+        t0 = time.perf_counter()
+        env = gym.make(env_id)
+        make_s.append(time.perf_counter() - t0)
+        env.close()
+    env = gym.make(env_id)
+    for r in range(max(1, repeats)):
+        t0 = time.perf_counter()
+        env.reset(seed=seed + r)
+        reset_s.append(time.perf_counter() - t0)
+    u = env.unwrapped
+    model = u.model
+    nstep = u.robot.physics_steps_per_tick
+    # warm-up (gymnasium's passive checker runs on the first step), and the determinism check
+    warm = _episode(env, seed)
+
+    ratios, env_rates, raw_rates = [], [], []
+    per_type: dict[str, list[float]] = defaultdict(list)
+    per_type_steps: dict[str, list[int]] = defaultdict(list)
+    total_steps, total_wall, total_primitives = 0, 0.0, 0
+    deterministic = True
+    for r in range(repeats):
+        raw = _RawReplay(model, SNAPSHOT_EVERY, nstep)
+        records = _episode(env, seed + r, raw)
+        if r == 0:
+            deterministic = [s for _, s, _ in records] == [s for _, s, _ in warm]
+        steps = sum(s for _, s, _ in records)
+        wall = sum(w for _, _, w in records)
+        for primitive, s, w in records:
+            per_type[primitive].append(w)
+            per_type_steps[primitive].append(s)
+        env_rate = steps / wall if wall > 0 else 0.0
+        raw_rate = raw.steps / raw.wall if raw.wall > 0 else 0.0
+        env_rates.append(env_rate)
+        raw_rates.append(raw_rate)
+        ratios.append(env_rate / raw_rate if raw_rate > 0 else 0.0)
+        total_steps += steps
+        total_wall += wall
+        total_primitives += len(records)
+    env.close()
+    return {
+        "env_id": env_id,
+        "ratio": round(statistics.median(ratios), 3),
+        "ratios": [round(x, 3) for x in ratios],
+        "env_steps_per_s": round(statistics.median(env_rates)),
+        "raw_steps_per_s": round(statistics.median(raw_rates)),
+        "physics_steps": total_steps,
+        "primitives_per_s": round(total_primitives / total_wall, 2) if total_wall else 0.0,
+        "primitives": {
+            p: {
+                "count": len(w),
+                "mean_wall_ms": round(1e3 * statistics.fmean(w), 2),
+                "mean_physics_steps": round(statistics.fmean(per_type_steps[p]), 1),
+            }
+            for p, w in sorted(per_type.items())
+        },
+        "make_s": round(statistics.median(make_s), 4),
+        "reset_s": round(statistics.median(reset_s), 4),
+        "peak_rss_mb": round(_peak_rss_mb(), 1),
+        "deterministic": deterministic,
+    }
+
+
+def _peak_rss_mb() -> float:
+    import resource  # POSIX only
+
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return rss / 2**20 if sys.platform == "darwin" else rss / 1024  # bytes on macOS, else KiB
+
+
+def _bench_env_job(job: tuple[str, int, int]) -> dict[str, Any]:
+    env_id, repeats, seed = job
+    return bench_env(env_id, repeats=repeats, seed=seed)
+
+
+def bench_env_isolated(env_id: str, *, repeats: int = 3, seed: int = 0) -> dict[str, Any]:
+    """:func:`bench_env` in a fresh (spawned) process, so that its peak RSS is the env's own."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")) as pool:
+        return pool.submit(_bench_env_job, (env_id, repeats, seed)).result()
+
+
+# -- experiments -----------------------------------------------------------------------------------
+
+
+def bench_experiment(name: str, *, trials: int = 1, workers=(1, 2)) -> dict[str, Any]:
+    """Wall time of ``run_experiment(name, trials=trials)`` per worker count; skipped (with the
+    reason) when the experiment's module is not there."""
+    from mp_gym.experiments import experiment
+    from mp_gym.experiments.runner import run_experiment
+
+    try:
+        experiment(name)
+    except ImportError as exc:
+        return {"name": name, "skipped": f"{type(exc).__name__}: {exc}"}
+    out: dict[str, Any] = {"name": name, "trials": trials, "wall_s": {}}
+    for n in workers:
+        t0 = time.perf_counter()
+        try:
+            run_experiment(name, trials=trials, workers=n, progress=False)
+        except Exception as exc:  # an experiment under construction must not sink the benchmark
+            return {"name": name, "skipped": f"{type(exc).__name__}: {exc}"}
+        out["wall_s"][str(n)] = round(time.perf_counter() - t0, 2)
+    return out
+
+
+# -- the machine and the whole run ---------------------------------------------------------------
+
+
+def machine() -> dict[str, Any]:
+    import gymnasium
+    import mujoco
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "load_avg_1m": round(load[0], 2),
+        "os": platform.platform(),
+        "python": platform.python_version(),
+        "mujoco": mujoco.__version__,
+        "numpy": np.__version__,
+        "gymnasium": gymnasium.__version__,
+        "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
+    }
+
+
+def run_bench(
+    env_ids=None,
+    *,
+    repeats: int = 3,
+    seed: int = 0,
+    experiment: str | None = "grasp-robustness",
+    trials: int = 1,
+    workers=(1, 2),
+    isolate: bool = True,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """The whole benchmark as one JSON-able document."""
+    from mp_gym.envs import ENV_IDS
+
+    env_ids = tuple(env_ids or ENV_IDS)
+    run = bench_env_isolated if isolate else bench_env
+    envs = []
+    for env_id in env_ids:
+        result = run(env_id, repeats=repeats, seed=seed)
+        envs.append(result)
+        if progress:
+            print(
+                f"{env_id:<32} ratio {result['ratio']:.3f}  env {result['env_steps_per_s']:>7} "
+                f"raw {result['raw_steps_per_s']:>7} steps/s",
+                file=sys.stderr,
+            )
+    experiments = []
+    if experiment:
+        experiments.append(bench_experiment(experiment, trials=trials, workers=workers))
+    return {
+        "machine": machine(),
+        "settings": {
+            "repeats": repeats,
+            "seed": seed,
+            "snapshot_every_ticks": SNAPSHOT_EVERY,
+            "experiment_trials": trials,
+        },
+        "envs": envs,
+        "experiments": experiments,
+    }
+
+
+def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) -> str:
+    """The benchmark as BENCHMARKS.md; ``before``: an earlier run to compare the ratios with."""
+    m, s = result["machine"], result["settings"]
+    old = {e["env_id"]: e for e in (before or {}).get("envs", [])}
+    lines = [
+        "# mp-gym benchmarks",
+        "",
+        "Produced by `mp-gym bench` (`baselines/bench.py`); raw figures in "
+        "`baselines/results/bench.json`.",
+        "",
+        f"Machine: {m['cpu']}, {m['cores']} cores (shared: 1-min load {m['load_avg_1m']}), "
+        f"{m['os']}; Python {m['python']}, MuJoCo {m['mujoco']}, NumPy {m['numpy']}, "
+        f"Gymnasium {m['gymnasium']}; {m['date']}.",
+        "",
+        "**ratio** = physics steps/s inside `env.step` (scripted pick, place, release, push, "
+        "slide; the step call's whole wall time) / raw `mj_step` steps/s of the same model "
+        f"replayed from the env's own states (snapshots every {s['snapshot_every_ticks']} "
+        f"control ticks, controls held); median over {s['repeats']} repeats, each pair measured "
+        "back to back in one process per env. Goal 0.9, floor 0.83.",
+        "",
+    ]
+    head = (
+        "| env | ratio | "
+        + ("before | " if old else "")
+        + ("env steps/s | raw steps/s | primitives/s | make s | reset s | peak RSS MB |")
+    )
+    lines += [head, "|" + "---|" * (head.count("|") - 1)]
+    for e in result["envs"]:
+        prev = (
+            f"{old[e['env_id']]['ratio']:.2f} | " if e["env_id"] in old else ("- | " if old else "")
+        )
+        lines.append(
+            f"| {e['env_id']} | {e['ratio']:.2f} | {prev}{e['env_steps_per_s']} | "
+            f"{e['raw_steps_per_s']} | {e['primitives_per_s']} | {e['make_s']:.3f} | "
+            f"{e['reset_s']:.3f} | {e['peak_rss_mb']} |"
+        )
+    if before:
+        b = before.get("machine", {})
+        note = before.get("settings", {}).get("note", "an earlier run")
+        lines += ["", f"before: {note} ({b.get('date', '?')}, 1-min load {b.get('load_avg_1m')})."]
+    lines += ["", "Mean wall time per primitive (ms) and its mean physics steps:", ""]
+    types = sorted({p for e in result["envs"] for p in e["primitives"]})
+    lines.append("| env | " + " | ".join(types) + " |")
+    lines.append("|" + "---|" * (len(types) + 1))
+    for e in result["envs"]:
+        cells = []
+        for p in types:
+            q = e["primitives"].get(p)
+            cells.append(f"{q['mean_wall_ms']:.0f} ({q['mean_physics_steps']:.0f})" if q else "-")
+        lines.append(f"| {e['env_id']} | " + " | ".join(cells) + " |")
+    lines += ["", "Experiments (`run_experiment`, wall seconds per worker count):", ""]
+    for x in result["experiments"]:
+        if "skipped" in x:
+            lines.append(f"- {x['name']}: skipped ({x['skipped']})")
+        else:
+            walls = ", ".join(f"{n} worker(s) {w} s" for n, w in x["wall_s"].items())
+            lines.append(f"- {x['name']}, trials={x['trials']}: {walls}")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="mp-gym bench", description=__doc__.splitlines()[0])
+    add_arguments(parser)
+    return run_from_args(parser.parse_args(argv))
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument(
+        "--env",
+        action="append",
+        metavar="ID",
+        help="env ID (repeatable; default: every registered one)",
+    )
+    parser.add_argument("--repeats", type=int, default=3, metavar="N")
+    parser.add_argument("--seed", type=int, default=0, metavar="S")
+    parser.add_argument(
+        "--experiment",
+        default="grasp-robustness",
+        metavar="NAME",
+        help="experiment to time with 1 and 2 workers ('' for none)",
+    )
+    parser.add_argument("--trials", type=int, default=1, metavar="N")
+    parser.add_argument("--json", default="baselines/results/bench.json", metavar="FILE")
+    parser.add_argument(
+        "--md",
+        default="BENCHMARKS.md",
+        metavar="FILE",
+        help="markdown report ('' for none)",
+    )
+    parser.add_argument("--before", metavar="FILE", help="an earlier bench.json to compare with")
+    parser.add_argument(
+        "--in-process",
+        action="store_true",
+        help="no process per env (peak RSS is then the whole run's)",
+    )
+
+
+def run_from_args(args) -> int:
+    result = run_bench(
+        args.env,
+        repeats=args.repeats,
+        seed=args.seed,
+        experiment=args.experiment or None,
+        trials=args.trials,
+        isolate=not args.in_process,
+    )
+    path = Path(args.json)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(result, indent=2) + "\n")
+    print(f"wrote {path}")
+    if args.md:
+        before = json.loads(Path(args.before).read_text()) if args.before else None
+        md = Path(args.md)
+        md.parent.mkdir(parents=True, exist_ok=True)
+        md.write_text(to_markdown(result, before))
+        print(f"wrote {md}")
+    return 0
