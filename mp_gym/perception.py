@@ -2,8 +2,8 @@
 
 Point cloud -> pass-through filter (a region, e.g. the box bounds) -> background removed (points at
 the table or box-floor height, and the box walls) -> clusters (connected cells of a 1 cm grid on
-the table plane) -> per cluster its centroid and highest point. A top grasp approaches a cluster
-from ``height`` above its highest point.
+the table plane) -> per cluster its centroid, highest point and the principal axes of its points
+on the table plane. A top grasp approaches a cluster from ``height`` above its highest point.
 
 Tombatossals reads its head camera; an embodiment without a camera (Melfa) gets the same view from
 a fixed Kinect-like cell camera beside the table (clear of both arms), cast with
@@ -13,7 +13,7 @@ a fixed Kinect-like cell camera beside the table (clear of both arms), cast with
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -24,6 +24,11 @@ class Cluster:
     top: float  # highest z of its points
     extent: np.ndarray  # (2,) xy size of its cells' bounding box
     count: int
+    #: (2,) unit xy direction of the points' smallest spread on the table plane (principal
+    #: component analysis of their xy): the object's narrow side; x where undefined.
+    minor_axis: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0]))
+    #: sqrt of the ratio of the xy covariance's eigenvalues, small over large (1: round).
+    roundness: float = 1.0
 
 
 def clusters(
@@ -77,15 +82,44 @@ def clusters(
             continue
         group = pts[members]
         cells_xy = np.array(cells) * cell + lo[:2]
+        minor, roundness = principal_axes(group[:, :2])
         found.append(
             Cluster(
                 group.mean(axis=0),
                 float(group[:, 2].max()),
                 cells_xy.max(axis=0) - cells_xy.min(axis=0) + cell,
                 len(members),
+                minor,
+                roundness,
             )
         )
     return found
+
+
+def principal_axes(xy: np.ndarray) -> tuple[np.ndarray, float]:
+    """The direction (2,) of the smallest spread of 2-D points and the roundness (sqrt of the
+    eigenvalue ratio, small over large; 1 for a round or degenerate cloud)."""
+    if len(xy) < 3:
+        return np.array([1.0, 0.0]), 1.0
+    values, vectors = np.linalg.eigh(np.cov(xy, rowvar=False))
+    if values[1] <= 1e-12:
+        return np.array([1.0, 0.0]), 1.0
+    minor = vectors[:, 0]
+    return minor / np.linalg.norm(minor), float(np.sqrt(max(values[0], 0.0) / values[1]))
+
+
+def grasp_roll_deg(minor_axis) -> float:
+    """The hand yaw (deg, in [-90, 90)) that puts the hand's opposition axis (its x) along the
+    table direction ``minor_axis``: the grasp across the object's narrow side. The yaw follows
+    :func:`mp_gym.controllers.base.hand_rotation` for a top-down hand, whose x axis is
+    (cos a, -sin a, 0) at yaw a; the opposition axis is symmetric, so a is taken modulo 180."""
+    phi = float(np.degrees(np.arctan2(minor_axis[1], minor_axis[0])))
+    return wrap_roll_deg(-phi)
+
+
+def wrap_roll_deg(angle: float) -> float:
+    """An opposition-axis angle (deg) modulo 180, in [-90, 90)."""
+    return float((angle + 90.0) % 180.0 - 90.0)
 
 
 def point_cloud(robot) -> np.ndarray:
@@ -137,9 +171,18 @@ def cell_camera_cloud(
     return pos + dirs[hit] * dist[hit, None]
 
 
-def estimate_top_grasp(env, height: float, error, rng, *, pick: str = "leftmost") -> dict:
+def estimate_top_grasp(
+    env, height: float, error, rng, *, pick: str = "leftmost", roll: str = "pca"
+) -> dict:
     """Sec. 5.1's estimate: the leftmost cluster's centroid, a top grasp ``height`` above its
-    highest point with a fixed roll; ``error=(metres, degrees)`` adds uniform noise per axis."""
+    highest point; ``error=(metres, degrees)`` adds uniform noise per axis (position, the two
+    tilts and the roll).
+
+    ``roll``: ``"pca"`` (default) turns the hand's opposition axis along the cluster's narrow
+    side (:func:`grasp_roll_deg`), a documented departure from the paper's fixed roll, needed
+    because objects stand at any yaw here while the paper's were placed graspably for its fixed
+    roll; ``"fixed"`` keeps the paper's yaw 0. The roll error adds on top, wrapped modulo 180.
+    """
     from mp_gym.envs.spaces import tilted_approach
 
     found = clusters(point_cloud(env.robot))
@@ -154,12 +197,12 @@ def estimate_top_grasp(env, height: float, error, rng, *, pick: str = "leftmost"
     chosen = max(found, key=lambda c: c.centroid[1]) if pick == "leftmost" else found[0]
     position = np.array([chosen.centroid[0], chosen.centroid[1], chosen.top + height])
     tilt = np.zeros(2)
-    yaw = 0.0
+    yaw = grasp_roll_deg(chosen.minor_axis) if roll == "pca" else 0.0
     if error is not None:
         metres, degrees = error
         position = position + rng.uniform(-metres, metres, 3)
         tilt = rng.uniform(-degrees, degrees, 2)
-        yaw = float(rng.uniform(-degrees, degrees))
+        yaw = wrap_roll_deg(yaw + float(rng.uniform(-degrees, degrees)))
     return {
         "position": position,
         "direction": np.array(tilted_approach(*tilt)),

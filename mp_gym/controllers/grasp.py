@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mp_gym.controllers.base import BlockWatch, Controller, ForceWatch
+from mp_gym.controllers.base import DOWN, BlockWatch, Controller, ForceWatch, hand_rotation
 
 
 class GraspDetector:
@@ -145,19 +145,45 @@ class NaiveGrasp(_GraspBase):
 class RobustGrasp(_GraspBase):
     """Sec. 4.1: the reactive grasp of Tombatossals (arm, wrist F/T, tactile).
 
-    Phases:
-      - alignment (Eq. 1): move forward; on a contact with a torque about the hand's y axis above
-        T_t, back off and move sideways towards the contact (v = +-v_x - v_z), until the contact
-        is balanced (|T_y| <= T_t). The same law on T_x corrects along y (the paper's Eq. 1 only
-        names y; the hand's x axis is the opposition axis).
+    Phases (``phase``; the sequence is kept in ``phase_log``):
+      - reorient: the paper's grasp assumes the hand faces the object; an approach estimated with
+        a tilt error is turned back to top-down (the arm knows gravity), its roll about the
+        vertical kept, while backing off ``retreat`` m along the approach to clear the object.
+      - alignment (Eq. 1): move forward until a contact, then tell from the sensors what was
+        touched. The fingertip pads' readings (not the grasping pads) of both sides of the
+        opposition at once, with no net torque: the support (the table), the object lies between
+        the fingers or beside the hand; close. A grasping (inner) pad: the object is between the
+        fingers; close. The fingertips of one side only, still alone after pressing on for
+        ``probe_ticks``: a fingertip stands on the object's top; *re-centre*: back off and move
+        the tool centre point ``recentre_gain`` of the way to that contact's tactile centroid
+        (the object's centre lies within its radius of the contact, on either side: halving the
+        distance converges where a full step would land the opposite finger on it), then go on;
+        after ``max_recentres``, the missed retry rather than closing on the object's top. A
+        contact felt by the wrist alone (a knuckle, a finger's back): the paper's Eq. 1,
+        v = +-v_x - v_z while |T_y| > T_t (the same law on T_x along y), close once balanced.
       - sliding grasp (Eq. 2): close the fingers while keeping light contact with the support:
-        v = -v_z if F_z <= -F_t, 0 if |F_z| < F_t, v_z if F_z >= F_t.
-      - finger lost: if only one side of the hand touches when the fingers stop, open, shift
-        towards the contacts and retry.
-      - force adaptation: squeeze harder; success when the object is still held.
+        v = -v_z if F_z <= -F_t, 0 if |F_z| < F_t, v_z if F_z >= F_t. Ends when the fingers stop.
+        Closing from the support, F_z is read against a light press (``support_preload`` N), so
+        the fingertips follow the table as the fingers flex (the contact the paper keeps).
+      - finger lost: if the grasping pads of only one side touch the object when the fingers
+        stop, open, move over the contact (tactile centroid, at most ``max_shift``) at the height
+        where this grasp began, and retry.
+      - missed: no grasping pad touches: open and retry at the next offset of ``SEARCH`` (hand
+        frame, from the first attempt's centre), searching for an object beside the hand.
+      - force adaptation: squeeze harder (the state's grip force, else 1.5 x the default), then
+        lift ``heft`` m and check the object is still in the hand (the detector: tactile and
+        finger joints). Success if so; else the missed retry while retries and time are left.
+
+    Retries descend fast (``fast_speed``) down to 3 cm above the depth of the previous contact.
+    A retry starts only while ``retry_time`` s are left of ``time_budget`` (set the state's
+    timeout above it: the Tombatossals factory gives the robust grasp
+    :data:`mp_gym.embodiments.tombatossals.ROBUST_GRASP_TIMEOUT`).
     """
 
     kind = "robust_grasp"
+
+    #: lateral offsets (m, hand x and y) from the first attempt's centre, tried one per miss.
+    SEARCH = ((0.0, 0.04), (0.0, -0.04), (0.04, 0.0), (-0.04, 0.0))
 
     def __init__(
         self,
@@ -167,19 +193,98 @@ class RobustGrasp(_GraspBase):
         torque_threshold: float = 0.08,
         force_z_threshold: float = 2.0,
         lateral_speed: float = 0.03,
-        max_retries: int = 2,
+        max_retries: int = 4,
+        max_recentres: int = 5,
+        recentre_gain: float = 0.5,
+        max_travel: float = 0.30,
+        max_shift: float = 0.04,
+        retreat: float = 0.02,
+        backoff: float = 0.015,
+        heft: float = 0.02,
+        fast_speed: float = 0.10,
+        probe_ticks: int = 6,
+        time_budget: float = 24.0,
+        retry_time: float = 5.0,
+        support_preload: float = 3.0,
         **kwargs,
     ) -> None:
         super().__init__(robot, **kwargs)
         self.detector = detector
+        self.support_preload = support_preload
         self.torque_threshold = torque_threshold
         self.force_z_threshold = force_z_threshold
         self.lateral_speed = lateral_speed
         self.max_retries = max_retries
+        self.max_recentres = max_recentres
+        self.recentre_gain = recentre_gain
+        self.max_travel = max_travel
+        self.max_shift = max_shift
+        self.retreat = retreat
+        self.backoff = backoff
+        self.heft = heft
+        self.fast_speed = fast_speed
+        self.probe_ticks = probe_ticks
+        self.time_budget = time_budget
+        self.retry_time = retry_time
         self.retries = 0
+        self.recentres = 0
         self.alignments = 0  # control ticks spent correcting (read by tests and timelines)
+        self.phase_log: list[str] = []
         self._v = np.zeros(6)
         self._phase_ticks = 0
+        self._ticks = 0
+        self._misses = 0
+        self._probe = 0  # ticks since a one-sided fingertip contact began
+        self._goal_pos = np.zeros(3)
+        self._goal_rot = np.eye(3)
+        self._centre = np.zeros(3)  # first attempt's tcp at the start of its descent
+        self._safe = np.zeros(3)  # where the first descent began (free space above the object)
+        self._depth: float | None = None  # travel of the last contact, from the safe height
+        self._on_support = False
+        self._after = ""  # what the running servo phase leads to
+        # each finger's grasping-pad sensors among its touch sensors (the rest: fingertip pads)
+        self._grip_mask = {
+            f.name: np.array(
+                [not f.grasp_sensors or s in f.grasp_sensors for s in f.touch_sensors], dtype=bool
+            )
+            for f in robot.spec.fingers
+        }
+
+    # -- sensing ---------------------------------------------------------------------------------
+
+    def _pads(self) -> dict[str, tuple[float, float]]:
+        """Finger -> (grasping-pad force, fingertip-pad force), N, from the tactile sensors."""
+        out = {}
+        for name, raw in self.robot.sensors.tactile_raw().items():
+            mask = self._grip_mask[name]
+            out[name] = (float(raw[mask].sum()), float(raw[~mask].sum()))
+        return out
+
+    def _sides(self, pads, which: int, threshold: float) -> list[bool]:
+        """Per side of the opposition: does one of its fingers read ``threshold`` N on its
+        grasping pads (``which`` 0) or fingertip pads (1)?"""
+        return [any(pads[f][which] >= threshold for f in side) for side in self.detector.sides]
+
+    def _centroid(self, fingers) -> np.ndarray | None:
+        """Force-weighted tactile centroid (world) of the fingers' contacts, None if none."""
+        tactile = self.robot.sensors.tactile()
+        points, weights = [], []
+        for name in fingers:
+            force, c = tactile[name]
+            if force >= self.detector.min_force and np.all(np.isfinite(c)):
+                points.append(c)
+                weights.append(force)
+        if not points:
+            return None
+        return np.average(np.array(points), axis=0, weights=weights)
+
+    def _lateral(self, point: np.ndarray) -> np.ndarray:
+        """The part of ``point - tcp`` across the approach axis (world)."""
+        pos, rot = self.robot.arm.tcp_pose()
+        offset = point - pos
+        return offset - np.dot(offset, rot[:, 2]) * rot[:, 2]
+
+    # -- phases ----------------------------------------------------------------------------------
 
     def _hand_twist(self, vx: float, vy: float, vz: float) -> None:
         self._v[:] = (vx, vy, vz, 0.0, 0.0, 0.0)
@@ -188,38 +293,44 @@ class RobustGrasp(_GraspBase):
     def _enter(self, phase: str) -> None:
         self.phase = phase
         self._phase_ticks = 0
+        self.phase_log.append(phase)
+
+    def _elapsed(self) -> float:
+        return self._ticks * self.robot.control_period
+
+    def start(self) -> None:
+        super().start()
+        self.phase_log.append("preshape")
 
     def tick(self) -> None:
         if self.completed or self.fault:
             return
         self._phase_ticks += 1
+        self._ticks += 1
         hand = self.robot.hand
         period = self.robot.control_period
         if self.phase == "preshape":
             if self.hand_ready():
-                self._enter("alignment")
+                pos, rot = self.robot.arm.tcp_pose()
+                self._goal_rot = hand_rotation(DOWN, None, rot)
+                self._goal_pos = pos - self.retreat * rot[:, 2]
+                self._after = "first"
+                self._enter("reorient")
+            return
+        if self.phase in ("reorient", "regrasp", "recentre"):
+            speed = 0.05 if self.phase == "recentre" else 0.1
+            dist, ang = self.servo_to(self._goal_pos, self._goal_rot, speed)
+            arrived = dist < 0.003 and ang < 0.01
+            if (arrived and hand.is_settled()) or self._phase_ticks * period > 3.0:
+                self._begin_descent()
             return
         if self.phase == "alignment":
-            wrench = self.force.read()
-            t_x, t_y = wrench[3], wrench[4]
-            if not self.touching():
-                if self.forward_travel() >= self.max_forward:
-                    self._close()
-                else:
-                    self._hand_twist(0.0, 0.0, self.approach_speed)
-                return
-            big_y = abs(t_y) > self.torque_threshold
-            big_x = abs(t_x) > self.torque_threshold
-            if (big_x or big_y) and self._phase_ticks * period < 4.0:
-                self.alignments += 1
-                vx = np.sign(t_y) * self.lateral_speed if big_y else 0.0
-                vy = -np.sign(t_x) * self.lateral_speed if big_x else 0.0
-                self._hand_twist(vx, vy, -0.5 * self.approach_speed)
-                return
-            self._close()
+            self._alignment()
             return
         if self.phase == "sliding_grasp":
-            f_z = self.force.read()[2]
+            # on the support, the band is centred on a light press so that the fingertips stay
+            # on it (and slide under a low object) while the fingers close
+            f_z = self.force.read()[2] + (self.support_preload if self._on_support else 0.0)
             if f_z <= -self.force_z_threshold:
                 self._hand_twist(0.0, 0.0, -0.02)
             elif f_z >= self.force_z_threshold:
@@ -230,46 +341,157 @@ class RobustGrasp(_GraspBase):
                 self.robot.arm.stop()
                 self._check_fingers()
             return
-        if self.phase == "finger_lost":
-            dist, _ = self.servo_to(self._shift_goal, None, 0.05)
-            if hand.is_settled() and dist < 0.003:
-                self.force.reset()
-                self.block.reset()
-                self._start[:] = self.robot.arm.tcp_pose()[0]
-                self._enter("alignment")
+        if self.phase == "force_adaptation":
+            if hand.is_settled() and self._phase_ticks > 2:
+                pos, rot = self.robot.arm.tcp_pose()
+                self._goal_pos = pos - self.heft * rot[:, 2]
+                self._goal_rot = rot.copy()
+                self._enter("heft")
             return
-        if self.phase == "force_adaptation" and hand.is_settled() and self._phase_ticks > 2:
-            self.finish()
+        if self.phase == "heft":
+            dist, _ = self.servo_to(self._goal_pos, self._goal_rot, 0.04)
+            if dist < 0.002 or self._phase_ticks * period > 1.5:
+                self.robot.arm.stop()
+                if self._still_held() or not self._retry("missed"):
+                    self.finish()
+
+    def _begin_descent(self) -> None:
+        self.robot.arm.stop()
+        self.force.reset()
+        self.block.reset()
+        pos, rot = self.robot.arm.tcp_pose()
+        self._start[:] = pos
+        self._axis[:] = rot[:, 2]
+        if self._after == "first":
+            self._safe[:] = pos
+            self._centre[:] = pos
+        self._probe = 0
+        self._on_support = False
+        self._enter("alignment")
+
+    def _alignment(self) -> None:
+        wrench = self.force.read()
+        pads = self._pads()
+        grip = self._sides(pads, 0, self.contact_force)
+        tips = self._sides(pads, 1, self.contact_force)
+        travel = self.forward_travel()
+        if any(grip):  # a grasping pad on the object: it stands between the fingers
+            self._close()
+            return
+        if all(tips):  # every fingertip side on one surface at once: the support
+            self._on_support = True
+            self._close()
+            return
+        if any(tips):
+            self._probe += 1
+            if self._probe <= self.probe_ticks and float(np.linalg.norm(wrench[:3])) < 40.0:
+                self._hand_twist(0.0, 0.0, 0.2 * self.approach_speed)  # press on, gently
+                return
+            side = self.detector.sides[tips.index(True)]
+            if self.recentres < self.max_recentres and self._recentre(side):
+                return
+            # still standing on the object's top: closing now would push it over
+            self.robot.arm.stop()
+            if not self._retry("missed"):
+                self._close()
+            return
+        self._probe = 0
+        if float(np.linalg.norm(wrench[:3])) >= 2.0:  # felt by the wrist alone
+            t_x, t_y = wrench[3], wrench[4]
+            big_y = abs(t_y) > self.torque_threshold
+            big_x = abs(t_x) > self.torque_threshold
+            if (big_x or big_y) and self._phase_ticks * self.robot.control_period < 4.0:
+                self.alignments += 1
+                vx = np.sign(t_y) * self.lateral_speed if big_y else 0.0
+                vy = -np.sign(t_x) * self.lateral_speed if big_x else 0.0
+                self._hand_twist(vx, vy, -0.5 * self.approach_speed)
+                return
+            self._close()
+            return
+        if travel >= self.max_travel:
+            self._close()
+            return
+        fast = self._depth is not None and self._travel_from_safe() < self._depth - 0.03
+        self._hand_twist(0.0, 0.0, self.fast_speed if fast else self.approach_speed)
+
+    def _travel_from_safe(self) -> float:
+        return float(np.dot(self.robot.arm.tcp_pose()[0] - self._safe, self._axis))
+
+    def _recentre(self, side) -> bool:
+        """Move the tcp over the tactile centroid of ``side``'s contact (an object's top under
+        those fingertips), backing off ``backoff`` m first. False if no centroid."""
+        point = self._centroid(side)
+        if point is None:
+            return False
+        self.recentres += 1
+        self.alignments += 1
+        self._depth = self._travel_from_safe()
+        pos, rot = self.robot.arm.tcp_pose()
+        step = self.recentre_gain * self._lateral(point)
+        self._goal_pos = pos + step - self.backoff * rot[:, 2]
+        self._goal_rot = rot.copy()
+        self._after = "recentre"
+        self._enter("recentre")
+        return True
 
     def _close(self) -> None:
         self.robot.arm.stop()
+        self._depth = self._travel_from_safe()
         self.robot.hand.close()
         self._enter("sliding_grasp")
 
     def _check_fingers(self) -> None:
-        forces = self.robot.hand.finger_forces()
-        touching = [
-            any(forces[f] >= self.detector.min_force for f in side) for side in self.detector.sides
-        ]
-        if all(touching) or not any(touching) or self.retries >= self.max_retries:
+        pads = self._pads()
+        grip = self._sides(pads, 0, self.detector.min_force)
+        held = all(grip) and self.robot.hand.aperture() > self.detector.min_aperture
+        if held:
             self.robot.hand.close(self.adapted_force())
             self._enter("force_adaptation")
             return
-        # Finger lost: only one side holds. Open, shift towards the contacts, retry.
-        self.retries += 1
-        tactile = self.robot.sensors.tactile()
-        points = [
-            c
-            for f, (force, c) in tactile.items()
-            if force >= self.detector.min_force and np.all(np.isfinite(c))
-        ]
+        if any(grip):
+            side = self.detector.sides[grip.index(True)]
+            if self._retry("finger_lost", side):
+                return
+        elif self._retry("missed"):
+            return
+        # no retry left: squeeze what there is and let the heft tell
+        self.robot.hand.close(self.adapted_force())
+        self._enter("force_adaptation")
+
+    def _still_held(self) -> bool:
+        """After the heft: the object is in the hand (the detector: both sides in contact,
+        the hand not closed on itself)."""
+        return self.detector.stable()
+
+    def _retry(self, why: str, side=()) -> bool:
+        """Open and try again from the height where the grasp began. Finger lost: over the
+        contact of ``side``; missed: at the next ``SEARCH`` offset. False when no retry is left
+        (count, or the time for one more)."""
+        if self.retries >= self.max_retries:
+            return False
+        if self._elapsed() > self.time_budget - self.retry_time:
+            return False
         pos, rot = self.robot.arm.tcp_pose()
-        shift = np.zeros(3)
-        if points:
-            offset = np.mean(points, axis=0) - pos
-            lateral = offset - np.dot(offset, rot[:, 2]) * rot[:, 2]
+        if why == "finger_lost":
+            point = self._centroid(side)
+            lateral = self._lateral(point) if point is not None else np.zeros(3)
             norm = float(np.linalg.norm(lateral))
-            shift = lateral / norm * min(norm, 0.03) if norm > 1e-6 else shift
-        self._shift_goal = pos + shift - 0.02 * rot[:, 2]
+            if norm > self.max_shift:
+                lateral *= self.max_shift / norm
+            target = pos + lateral
+        else:
+            if self._misses >= len(self.SEARCH):
+                return False
+            dx, dy = self.SEARCH[self._misses]
+            self._misses += 1
+            target = self._centre + dx * rot[:, 0] + dy * rot[:, 1]
+        self.retries += 1
+        # back to the safe height along the approach, over the new target
+        up = np.dot(target - self._safe, rot[:, 2])
+        self._goal_pos = target - up * rot[:, 2]
+        self._goal_rot = rot.copy()
         self.robot.hand.preshape(self.preshape_name, self.pregrasp_size)
-        self._enter("finger_lost")
+        self.phase_log.append(why)
+        self._after = "regrasp"
+        self._enter("regrasp")
+        return True

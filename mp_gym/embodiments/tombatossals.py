@@ -23,16 +23,23 @@ from mp_gym.robot.spec import FingerSpec, RobotSpec
 from mp_gym.vocabulary import Preshape, Primitive
 
 _SPREAD_SPHERICAL = math.radians(60.0)
+#: Timeout (s) of a grasp state run by the robust grasp when the state sets none: the reactive
+#: grasp re-centres and retries (up to 4 times, each from the height where it began), so it gets
+#: more time than the naive grasp's one attempt (``DEFAULT_TIMEOUTS``: 10 s). Its own time budget
+#: (``RobustGrasp.time_budget``) is set 1 s below, so it ends before the state times out.
+ROBUST_GRASP_TIMEOUT = 25.0
 _HOOK = 1.3  # proximal flexion (rad) of the hook preshape: fingers bent into a hook
 
 
 def _finger(name: str) -> FingerSpec:
-    # touch sites 0-3: the 2 x 2 grid of the inner fingertip pad; 4-5: the pad over the tip
+    # touch sites 0-3: the 2 x 2 grid of the inner fingertip pad (the grasping surface, which
+    # stops the finger on contact); 4-5: the pad over the tip (senses the support, does not stop)
     return FingerSpec(
         name=name,
         actuator=f"hand_act_{name}",
         joints=(f"hand_{name}_proximal", f"hand_{name}_distal"),
         touch_sensors=tuple(f"touch_{name}_{i}" for i in range(6)),
+        grasp_sensors=tuple(f"touch_{name}_{i}" for i in range(4)),
     )
 
 
@@ -111,8 +118,16 @@ class Factory(BaseFactory):
             Primitive.RELEASE: ("release", lambda s: build_release(self.robot, s)),
         }
 
+    def default_timeout(self, state):
+        if state.primitive is Primitive.GRASP and self.grasp_controller == "robust":
+            return ROBUST_GRASP_TIMEOUT
+        return super().default_timeout(state)
+
     def _grasp(self, state):
         kwargs = grasp_kwargs(state, default_preshape="cylindrical")
         if self.grasp_controller == "naive":
             return NaiveGrasp(self.robot, **kwargs)
-        return RobustGrasp(self.robot, detector=self.detector, **kwargs)
+        timeout = state.params.get("timeout") or ROBUST_GRASP_TIMEOUT
+        return RobustGrasp(
+            self.robot, detector=self.detector, time_budget=max(1.0, timeout - 1.0), **kwargs
+        )

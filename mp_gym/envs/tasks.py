@@ -146,9 +146,11 @@ class BoxEmptyEnv(PrimitiveEnv):
 class GraspRobustnessEnv(PrimitiveEnv):
     """Sec. 5.1: grasp one household object from a vision estimate, lift it, hold it.
 
-    At reset the object stands at a random pose on the table; the approach is estimated from the
-    depth point cloud (table removed, clusters, centroid of the leftmost cluster, a top grasp
-    ``approach_height`` above its highest point) and, with ``approach_error=(metres, degrees)``,
+    At reset the object stands at a random pose on the table (position within 6 cm of the
+    centre, any yaw); the approach is estimated from the depth point cloud (table removed,
+    clusters, centroid of the leftmost cluster, a top grasp ``approach_height`` above its highest
+    point, the hand's roll across the cluster's narrow side: see
+    :func:`mp_gym.perception.estimate_top_grasp`) and, with ``approach_error=(metres, degrees)``,
     perturbed uniformly per axis (the paper: 5 cm and 15 degrees). The estimate is in
     ``info["approach"]`` and at the end of the observation (position 3, direction 3, yaw 1).
 
@@ -163,7 +165,13 @@ class GraspRobustnessEnv(PrimitiveEnv):
     Args:
         object: which household object (default ``can``).
         approach_error: ``None`` or (metres per axis, degrees per axis) of uniform error.
-        approach_height: metres of the estimated approach above the object's highest point.
+        approach_height: metres of the estimated approach (the tcp) above the object's highest
+            point. The paper approaches 20 cm from the highest point with the Barrett hand's
+            palm; the tcp here lies 96 mm beyond the palm (palm surface 79 mm, tcp 175 mm from
+            the flange), so the same standoff is 0.20 - 0.096 = 0.10 m: the open fingertips
+            (39 mm below the tcp) start 61 mm above the object, clear of it even with the
+            error's -5 cm, and the naive grasp's 10 cm forward travel ends with the tcp at the
+            object's top, as the paper's palm ends 10 cm above it with its longer fingers.
         lift_height: metres above the table that count as lifted.
     """
 
@@ -175,7 +183,7 @@ class GraspRobustnessEnv(PrimitiveEnv):
         *,
         object: str = "can",
         approach_error: tuple[float, float] | None = None,
-        approach_height: float = 0.06,
+        approach_height: float = 0.10,
         lift_height: float = 0.12,
         **kwargs,
     ) -> None:

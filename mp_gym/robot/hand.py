@@ -192,6 +192,14 @@ class Hand:
         self._saturate = False
         self._ramping = False
         self._still = 0
+        sensor = mujoco.mjtObj.mjOBJ_SENSOR
+        self._pad_site_ids = [
+            np.array(
+                [model.sensor_objid[name_id(model, sensor, n)] for n in f.touch_sensors],
+                dtype=np.intp,
+            )
+            for f in spec.fingers
+        ]
         self.reset()
 
     # -- set-up helpers ---------------------------------------------------------------------------
@@ -485,6 +493,14 @@ class Hand:
         """Current opening (m) between the opposing pads (the last finger against the mean of the
         others, narrowest pair of corresponding touch sites), from the current kinematics."""
         return self._aperture_of(self.data)
+
+    def pad_centres(self) -> dict[str, np.ndarray]:
+        """World position (m) of each finger's pad: the mean of its touch sites."""
+        xpos = self.data.site_xpos
+        return {
+            f.name: xpos[sites].mean(axis=0)
+            for f, sites in zip(self.spec.fingers, self._pad_site_ids, strict=True)
+        }
 
     def aperture_range(self, preshape: str = "open") -> tuple[float, float]:
         """Smallest and largest pregrasp opening (m) reachable with ``preshape``."""

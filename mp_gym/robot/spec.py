@@ -17,12 +17,17 @@ class FingerSpec:
         actuator: name of the actuator that closes it (two jaws may share one).
         joints: names of its joints, proximal first.
         touch_sensors: names of its ``touch`` sensors (pad grid), used for contact and centroid.
+        grasp_sensors: the subset of ``touch_sensors`` on its grasping (inner) surface, the ones
+            that stop the finger while the hand closes; empty: all of ``touch_sensors``. A pad
+            over the fingertip's end then still senses (``finger_forces``, tactile) without
+            freezing a finger that rests on the support.
     """
 
     name: str
     actuator: str
     joints: tuple[str, ...]
     touch_sensors: tuple[str, ...]
+    grasp_sensors: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,11 @@
     <default class="pad">
       <geom group="3" condim="4" friction="1 0.005 0.0001" priority="1" solref="0.005 1"
             solimp="0.95 0.99 0.001" rgba="0.2 0.2 0.2 0.6"/>
+      <!-- the pad over a fingertip's end: rubber-soft (about 1 mm at 25 N), so the three tips
+           of a level hand landing on the table share the load (see README) -->
+      <default class="tip_pad">
+        <geom solref="0.04 1" solimp="0.9 0.95 0.004"/>
+      </default>
     </default>
     <default class="touch">
       <site type="box" size="0.005 0.0055 0.012" group="4" rgba="1 0.3 0.3 0.3"/>
@@ -112,16 +117,16 @@
                 <joint name="hand_f1_distal" axis="0 -1 0" range="0 0.84" armature="0.002" damping="0.01"/>
                 <geom name="f1_distal_col" class="collision" type="box" size="0.008 0.011 0.028" pos="0 0 0.028" mass="0.04"/>
                 <geom class="visual" type="box" size="0.008 0.011 0.028" pos="0 0 0.028" material="light"/>
-                <geom name="f1_pad" class="pad" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.03" mass="0.005"/>
-                <geom class="visual" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.03" material="rubber"/>
-                  <site name="touch_f1_0" class="touch" pos="-0.012 0.0055 0.018"/>
-                  <site name="touch_f1_1" class="touch" pos="-0.012 -0.0055 0.018"/>
-                  <site name="touch_f1_2" class="touch" pos="-0.012 0.0055 0.042"/>
-                  <site name="touch_f1_3" class="touch" pos="-0.012 -0.0055 0.042"/>
-                <geom name="f1_tip_pad" class="pad" type="box" size="0.01 0.011 0.0015" pos="-0.002 0 0.0575" mass="0.002"/>
-                <geom class="visual" type="box" size="0.01 0.011 0.0015" pos="-0.002 0 0.0575" material="rubber"/>
-                  <site name="touch_f1_4" class="touch" size="0.0105 0.0055 0.004" pos="-0.002 0.0055 0.059"/>
-                  <site name="touch_f1_5" class="touch" size="0.0105 0.0055 0.004" pos="-0.002 -0.0055 0.059"/>
+                <geom name="f1_pad" class="pad" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.031" mass="0.005"/>
+                <geom class="visual" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.031" material="rubber"/>
+                  <site name="touch_f1_0" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 0.0055 0.0185"/>
+                  <site name="touch_f1_1" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 -0.0055 0.0185"/>
+                  <site name="touch_f1_2" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 0.0055 0.0435"/>
+                  <site name="touch_f1_3" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 -0.0055 0.0435"/>
+                <geom name="f1_tip_pad" class="tip_pad" type="box" size="0.008 0.011 0.0015" pos="0 0 0.0575" mass="0.002"/>
+                <geom class="visual" type="box" size="0.008 0.011 0.0015" pos="0 0 0.0575" material="rubber"/>
+                  <site name="touch_f1_4" class="touch" size="0.0085 0.0055 0.004" pos="0 0.0055 0.059"/>
+                  <site name="touch_f1_5" class="touch" size="0.0085 0.0055 0.004" pos="0 -0.0055 0.059"/>
               </body>
             </body>
           </body>
@@ -137,16 +142,16 @@
                 <joint name="hand_f2_distal" axis="0 -1 0" range="0 0.84" armature="0.002" damping="0.01"/>
                 <geom name="f2_distal_col" class="collision" type="box" size="0.008 0.011 0.028" pos="0 0 0.028" mass="0.04"/>
                 <geom class="visual" type="box" size="0.008 0.011 0.028" pos="0 0 0.028" material="light"/>
-                <geom name="f2_pad" class="pad" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.03" mass="0.005"/>
-                <geom class="visual" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.03" material="rubber"/>
-                  <site name="touch_f2_0" class="touch" pos="-0.012 0.0055 0.018"/>
-                  <site name="touch_f2_1" class="touch" pos="-0.012 -0.0055 0.018"/>
-                  <site name="touch_f2_2" class="touch" pos="-0.012 0.0055 0.042"/>
-                  <site name="touch_f2_3" class="touch" pos="-0.012 -0.0055 0.042"/>
-                <geom name="f2_tip_pad" class="pad" type="box" size="0.01 0.011 0.0015" pos="-0.002 0 0.0575" mass="0.002"/>
-                <geom class="visual" type="box" size="0.01 0.011 0.0015" pos="-0.002 0 0.0575" material="rubber"/>
-                  <site name="touch_f2_4" class="touch" size="0.0105 0.0055 0.004" pos="-0.002 0.0055 0.059"/>
-                  <site name="touch_f2_5" class="touch" size="0.0105 0.0055 0.004" pos="-0.002 -0.0055 0.059"/>
+                <geom name="f2_pad" class="pad" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.031" mass="0.005"/>
+                <geom class="visual" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.031" material="rubber"/>
+                  <site name="touch_f2_0" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 0.0055 0.0185"/>
+                  <site name="touch_f2_1" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 -0.0055 0.0185"/>
+                  <site name="touch_f2_2" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 0.0055 0.0435"/>
+                  <site name="touch_f2_3" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 -0.0055 0.0435"/>
+                <geom name="f2_tip_pad" class="tip_pad" type="box" size="0.008 0.011 0.0015" pos="0 0 0.0575" mass="0.002"/>
+                <geom class="visual" type="box" size="0.008 0.011 0.0015" pos="0 0 0.0575" material="rubber"/>
+                  <site name="touch_f2_4" class="touch" size="0.0085 0.0055 0.004" pos="0 0.0055 0.059"/>
+                  <site name="touch_f2_5" class="touch" size="0.0085 0.0055 0.004" pos="0 -0.0055 0.059"/>
               </body>
             </body>
           </body>
@@ -161,16 +166,16 @@
                 <joint name="hand_thumb_distal" axis="0 -1 0" range="0 0.84" armature="0.002" damping="0.01"/>
                 <geom name="thumb_distal_col" class="collision" type="box" size="0.008 0.011 0.028" pos="0 0 0.028" mass="0.04"/>
                 <geom class="visual" type="box" size="0.008 0.011 0.028" pos="0 0 0.028" material="light"/>
-                <geom name="thumb_pad" class="pad" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.03" mass="0.005"/>
-                <geom class="visual" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.03" material="rubber"/>
-                  <site name="touch_thumb_0" class="touch" pos="-0.012 0.0055 0.018"/>
-                  <site name="touch_thumb_1" class="touch" pos="-0.012 -0.0055 0.018"/>
-                  <site name="touch_thumb_2" class="touch" pos="-0.012 0.0055 0.042"/>
-                  <site name="touch_thumb_3" class="touch" pos="-0.012 -0.0055 0.042"/>
-                <geom name="thumb_tip_pad" class="pad" type="box" size="0.01 0.011 0.0015" pos="-0.002 0 0.0575" mass="0.002"/>
-                <geom class="visual" type="box" size="0.01 0.011 0.0015" pos="-0.002 0 0.0575" material="rubber"/>
-                  <site name="touch_thumb_4" class="touch" size="0.0105 0.0055 0.004" pos="-0.002 0.0055 0.059"/>
-                  <site name="touch_thumb_5" class="touch" size="0.0105 0.0055 0.004" pos="-0.002 -0.0055 0.059"/>
+                <geom name="thumb_pad" class="pad" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.031" mass="0.005"/>
+                <geom class="visual" type="box" size="0.002 0.010 0.024" pos="-0.010 0 0.031" material="rubber"/>
+                  <site name="touch_thumb_0" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 0.0055 0.0185"/>
+                  <site name="touch_thumb_1" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 -0.0055 0.0185"/>
+                  <site name="touch_thumb_2" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 0.0055 0.0435"/>
+                  <site name="touch_thumb_3" class="touch" size="0.005 0.0055 0.0125" pos="-0.012 -0.0055 0.0435"/>
+                <geom name="thumb_tip_pad" class="tip_pad" type="box" size="0.008 0.011 0.0015" pos="0 0 0.0575" mass="0.002"/>
+                <geom class="visual" type="box" size="0.008 0.011 0.0015" pos="0 0 0.0575" material="rubber"/>
+                  <site name="touch_thumb_4" class="touch" size="0.0085 0.0055 0.004" pos="0 0.0055 0.059"/>
+                  <site name="touch_thumb_5" class="touch" size="0.0085 0.0055 0.004" pos="0 -0.0055 0.059"/>
               </body>
             </body>
           </body>

@@ -1,0 +1,213 @@
+"""Sec. 5.1 (Table 4, Fig. 12): the robust grasp against the naive grasp, with and without error.
+
+Each trial is one episode of ``GraspRobustness-Tombatossals-v0`` with a fresh seed: the object
+stands at a random pose (any yaw), the approach is estimated from the depth point cloud (leftmost
+cluster, a top grasp 0.10 m above its highest point: the paper's 20 cm for the palm; the roll
+across the cluster's narrow side by PCA, where the paper used a fixed roll on graspably placed
+objects) and, in the ``+error`` conditions, perturbed uniformly by up to 5 cm per axis and 15
+degrees about each axis, as in the paper. Both controllers get the same estimate. The robust
+grasp's state times out after 25 s (it re-centres and retries), the naive grasp's after 10 s.
+The scripted sequence is the paper's:
+move to the estimated approach (position, direction and roll of the estimate), grasp with the
+condition's controller, transport 18 cm up. Success is the env's own: after the transport the
+object is held stable (tactile and finger joints) with the hand at least ``lift_height`` above
+the table. Both controllers see the same seeds, so the same object poses and the same errors.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+NAME = "grasp-robustness"
+DEFAULT_TRIALS = 10  # trials per object per condition: 10 x 10 x 4 = 400 (the paper's Table 4)
+CONDITIONS = ("naive", "robust", "naive+error", "robust+error")
+ERROR = {"position_m": 0.05, "rotation_deg": 15}
+LIFT = 0.18  # m of transport straight up after the grasp
+#: Table 4 of the paper (100 attempts per condition).
+PAPER = {
+    "naive": {"success": 88, "trials": 100},
+    "robust": {"success": 99, "trials": 100},
+    "naive+error": {"success": 19, "trials": 100},
+    "robust+error": {"success": 59, "trials": 100},
+}
+
+
+def _objects() -> tuple[str, ...]:
+    from mp_gym.envs.tasks import HOUSEHOLD
+
+    return HOUSEHOLD
+
+
+def trial_specs(trials: int, seed: int, objects=None) -> list[dict]:
+    """One spec per (condition, object, trial); the episode seed depends on the object and the
+    trial only, so every condition pair meets the same object poses (and, with error, the same
+    perturbations)."""
+    objects = tuple(objects) if objects is not None else _objects()
+    specs = []
+    for condition in CONDITIONS:
+        for k, obj in enumerate(objects):
+            for t in range(trials):
+                specs.append(
+                    {
+                        "condition": condition,
+                        "object": obj,
+                        "trial": t,
+                        "seed": int(seed) * 100_000 + k * 1000 + t,
+                    }
+                )
+    return specs
+
+
+def _tilt_of(direction) -> tuple[float, float]:
+    """The (about x, about y) tilt in degrees of :func:`mp_gym.envs.spaces.tilted_approach`."""
+    d = np.asarray(direction, dtype=float)
+    ax = np.arcsin(np.clip(d[1], -1.0, 1.0))
+    ay = np.arctan2(-d[0], -d[2])
+    return float(np.degrees(ax)), float(np.degrees(ay))
+
+
+def run_trial(spec: dict) -> dict:
+    import gymnasium as gym
+
+    import mp_gym  # noqa: F401  (registers the environments)
+    from mp_gym.envs.spaces import MAX_TILT_DEG, MAX_YAW_DEG, to_normalised
+
+    condition = spec["condition"]
+    controller = condition.split("+")[0]
+    error = (ERROR["position_m"], ERROR["rotation_deg"]) if condition.endswith("+error") else None
+    env = gym.make(
+        "GraspRobustness-Tombatossals-v0",
+        object=spec["object"],
+        approach_error=error,
+        grasp_controller=controller,
+    )
+    try:
+        _, info = env.reset(seed=spec["seed"])
+        approach = info["approach"]
+        target = np.asarray(approach["position"], dtype=float)
+        tilt = np.array(_tilt_of(approach["direction"])) / MAX_TILT_DEG
+        yaw = np.array([approach["yaw"] / MAX_YAW_DEG])
+        events = []
+        move = {"primitive": 0, "position": to_normalised(target), "movement": 0, "preshape": 2}
+        move.update(tilt=tilt, yaw=yaw)
+        *_, info = env.step(move)
+        events.append(info["event"])
+        *_, info = env.step({"primitive": 5, "preshape": 2})
+        events.append(info["event"])
+        trace = info.get("trace") or {}
+        robot = env.unwrapped.robot
+        here = robot.arm.tcp_pose()[0]
+        lift = {"primitive": 1, "position": to_normalised(here + [0.0, 0.0, LIFT])}
+        lift.update(movement=1, tilt=tilt, yaw=yaw)
+        *_, info = env.step(lift)
+        events.append(info["event"])
+        return {
+            **spec,
+            "success": bool(info["is_success"]),
+            "events": events,
+            "grasp_controller": trace.get("controller", ""),
+        }
+    finally:
+        env.close()
+
+
+def summarize(results: list[dict], seed: int) -> dict:
+    objects = list(dict.fromkeys(r["object"] for r in results))
+    conditions = {}
+    for condition in CONDITIONS:
+        rows = [r for r in results if r["condition"] == condition]
+        per_object = {}
+        for obj in objects:
+            mine = [r for r in rows if r["object"] == obj]
+            per_object[obj] = {"success": sum(r["success"] for r in mine), "trials": len(mine)}
+        conditions[condition] = {
+            "success": sum(r["success"] for r in rows),
+            "trials": len(rows),
+            "per_object": per_object,
+        }
+
+    def rate(c: str) -> float:
+        n = conditions[c]["trials"]
+        return 100.0 * conditions[c]["success"] / n if n else 0.0
+
+    headline = (
+        f"Tombatossals, {len(objects)} objects: naive {rate('naive'):.0f} %, robust "
+        f"{rate('robust'):.0f} %, naive + error {rate('naive+error'):.0f} %, robust + error "
+        f"{rate('robust+error'):.0f} % (paper: 88 / 99 / 19 / 59 %)"
+    )
+    return {
+        "conditions": conditions,
+        "error": dict(ERROR),
+        "seed": seed,
+        "paper": PAPER,
+        "headline": headline,
+    }
+
+
+def write_report(summary: dict, out_dir: Path) -> list[Path]:
+    out_dir = Path(out_dir)
+    conditions = summary["conditions"]
+    objects = list(next(iter(conditions.values()))["per_object"])
+    lines = [
+        "# Grasp robustness (Sec. 5.1, Table 4 and Fig. 12)",
+        "",
+        summary["headline"],
+        "",
+        f"Error: uniform, {summary['error']['position_m'] * 100:.0f} cm per axis and "
+        f"{summary['error']['rotation_deg']} degrees about each axis; seed {summary['seed']}"
+        + (f"; wall time {summary['wall_time_s']} s" if "wall_time_s" in summary else "")
+        + (f" on {summary['workers']} workers." if "workers" in summary else "."),
+        "",
+        "| condition | stable grasps | failures | success | paper |",
+        "|---|---|---|---|---|",
+    ]
+    for c in CONDITIONS:
+        s, n = conditions[c]["success"], conditions[c]["trials"]
+        p = summary["paper"][c]
+        pct = 100.0 * s / n if n else 0.0
+        lines.append(f"| {c} | {s} | {n - s} | {pct:.0f} % | {p['success']} % |")
+    lines += ["", "Per object (stable grasps / trials):", ""]
+    lines.append("| object | " + " | ".join(CONDITIONS) + " |")
+    lines.append("|---|" + "---|" * len(CONDITIONS))
+    for obj in objects:
+        cells = [
+            f"{conditions[c]['per_object'][obj]['success']}/"
+            f"{conditions[c]['per_object'][obj]['trials']}"
+            for c in CONDITIONS
+        ]
+        lines.append(f"| {obj} | " + " | ".join(cells) + " |")
+    md = out_dir / "grasp_robustness.md"
+    md.write_text("\n".join(lines) + "\n")
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
+    x = np.arange(len(objects))
+    for ax, (naive, robust, title) in zip(
+        axes,
+        (
+            ("naive", "robust", "(a) Grasping performance without error"),
+            ("naive+error", "robust+error", "(b) Grasping performance with error"),
+        ),
+        strict=True,
+    ):
+        for offset, cond, colour in ((-0.2, naive, "tab:blue"), (0.2, robust, "tab:red")):
+            po = conditions[cond]["per_object"]
+            values = [po[o]["success"] for o in objects]
+            ax.bar(x + offset, values, 0.4, color=colour, label=cond)
+        ax.set_xticks(x, objects, rotation=45, ha="right")
+        ax.set_title(title, fontsize=10)
+        ax.set_ylim(0, max(1, max(po[o]["trials"] for o in objects)))
+        ax.legend(fontsize=8, loc="lower left")
+    axes[0].set_ylabel("stable grasps")
+    fig.suptitle("Fig. 12 (mp-gym): trials per object; blue naive, red robust", fontsize=10)
+    fig.tight_layout()
+    png = out_dir / "grasp_robustness.png"
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    return [md, png]
