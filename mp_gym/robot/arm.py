@@ -177,6 +177,17 @@ class Arm:
         """Current servo targets (rad), base first."""
         return self._target.copy()
 
+    def joint_efforts(self) -> np.ndarray:
+        """Torques (Nm) the arm's servos apply now, base first: the motor currents a real arm
+        reports, from which a load on the hand can be estimated without a wrist sensor."""
+        return self.data.actuator_force[self._act].copy()
+
+    def tcp_jacobian(self) -> np.ndarray:
+        """The tcp's 6 x n Jacobian (linear rows, then angular; world axes) over the arm joints."""
+        jacp, jacr = np.zeros((3, self.model.nv)), np.zeros((3, self.model.nv))
+        mujoco.mj_jacSite(self.model, self.data, jacp, jacr, self._site)
+        return np.vstack((jacp[:, self._dadr], jacr[:, self._dadr]))
+
     def joint_limit_margin(self) -> float:
         """Smallest distance (rad) of any arm joint from either end of its range."""
         q = self.data.qpos[self._qadr]
