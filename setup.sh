@@ -9,4 +9,12 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check "torch==2.13.0" 2>&1 | grep -v "is ignored" || true
 .venv/bin/python -m pip install -q --disable-pip-version-check -e ".[dev]" 2>&1 | grep -v "is ignored" || true
+# Graphviz `dot`: `mp-gym draw -o X.svg|X.png` (optional: .md Mermaid output needs nothing).
+# Never fails the setup: skipped where apt-get is missing, not root, or offline.
+if ! command -v dot >/dev/null 2>&1 && command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
+  { DEBIAN_FRONTEND=noninteractive apt-get install -y -q graphviz >/dev/null 2>&1 \
+    || { apt-get update -q >/dev/null 2>&1 \
+         && DEBIAN_FRONTEND=noninteractive apt-get install -y -q graphviz >/dev/null 2>&1; }; } \
+    || echo "note: graphviz not installed; mp-gym draw writes .md / .dot only" >&2
+fi
 .venv/bin/python -c "import mp_gym, mujoco, torch, gymnasium" || { echo "setup failed" >&2; exit 1; }
