@@ -20,9 +20,12 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from mp_gym.asm.model import ASM, EnvItem, Position, State, Vec3
-from mp_gym.errors import BindingError, TranslationError, choices
+from mp_gym.errors import BindingError, MpGymError, ParameterError, TranslationError, choices
 from mp_gym.execution import FSM, Condition, Context, Controller, FsmState, FsmTransition
-from mp_gym.vocabulary import PRIMITIVES, Event, Kind, Primitive
+from mp_gym.vocabulary import PRIMITIVES, Event, Kind, Primitive, check_scalar, check_vector
+
+#: Largest magnitude (m) of a bound coordinate: the parser's and the bindings' bound, summed.
+MAX_COORDINATE = 2e3
 
 
 @dataclass(frozen=True)
@@ -55,7 +58,10 @@ class Factory(Protocol):
 
 
 def success_condition(context: Context) -> bool:
-    return context.controller is not None and context.controller.completed
+    # Never while the plant reports a fault: a divergence that MuJoCo silently reset (or a
+    # controller that "arrived" because the state jumped) is a hardware_failure, not a success.
+    controller = context.controller
+    return controller is not None and controller.completed and context.plant.fault() is None
 
 
 def timeout_condition(context: Context) -> bool:
@@ -107,8 +113,42 @@ def check_bindings(asm: ASM, bindings: Mapping[str, Vec3]) -> dict[str, Vec3]:
     return checked
 
 
+def _bound_point(state: State, position: Position, asm: ASM, bindings) -> Vec3:
+    """The bound ``position`` if it is three finite coordinates of a sane size (ASMs built in
+    Python skip the parser's checks), else a :class:`TranslationError` naming the state."""
+    xyz: Any = None
+    try:
+        xyz = bind_position(position, asm, bindings)
+        point = tuple(float(v) for v in xyz)
+    except MpGymError:
+        raise
+    except (TypeError, ValueError):  # e.g. an offset of two numbers
+        point = ()
+    if len(point) != 3 or not all(abs(v) <= MAX_COORDINATE for v in point):  # False for NaN
+        raise TranslationError(
+            f"state '{state.name}': position {xyz or position!r} is not 3 finite coordinates "
+            f"within +-{MAX_COORDINATE:g} m",
+            state=state.name,
+            primitive=state.type,
+            missing="a finite position",
+        )
+    return point
+
+
+def _checked_value(spec, value):
+    """A non-position parameter re-checked against its declaration (as the parser checks it)."""
+    if spec.kind is Kind.SCALAR:
+        return check_scalar(spec, value)
+    if spec.kind is Kind.VECTOR:
+        check_vector(spec, value)  # raises on a non-finite or zero vector; the value is kept
+        return tuple(float(v) for v in value)
+    return value
+
+
 def bind_state(state: State, asm: ASM, bindings: Mapping[str, Vec3]) -> BoundState:
     spec = PRIMITIVES[Primitive(state.type)]
+    for name in state.params:
+        spec.param(name)  # a ParameterError naming the valid parameters
     params: dict[str, Any] = {}
     target = None
     for param in spec.params:
@@ -116,13 +156,15 @@ def bind_state(state: State, asm: ASM, bindings: Mapping[str, Vec3]) -> BoundSta
             continue
         value = state.params[param.name]
         if param.kind is Kind.PATH:
-            params[param.name] = tuple(bind_position(p, asm, bindings) for p in value)
+            if not value:
+                raise ParameterError(f"state '{state.name}': a path needs at least one position")
+            params[param.name] = tuple(_bound_point(state, p, asm, bindings) for p in value)
             refs = [p.object for p in value if p.object is not None]
             target = asm.item(refs[-1]) if refs else None
         elif param.kind is Kind.POSITION:
-            params[param.name] = bind_position(value, asm, bindings)
+            params[param.name] = _bound_point(state, value, asm, bindings)
         else:
-            params[param.name] = value
+            params[param.name] = _checked_value(param, value)
     return BoundState(state.name, Primitive(state.type), params, asm.environment, target)
 
 

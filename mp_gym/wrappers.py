@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from mp_gym.envs.spaces import MOVEMENT_LIST, PRESHAPE_LIST, PRIMITIVE_LIST
+from mp_gym.envs.spaces import MOVEMENT_LIST, PRESHAPE_LIST, PRIMITIVE_LIST, real_array
 
 
 class FlattenPrimitiveAction(gym.ActionWrapper):
@@ -34,11 +34,8 @@ class FlattenPrimitiveAction(gym.ActionWrapper):
         self.action_space = spaces.Box(-1.0, 1.0, (21,), np.float32)
 
     def action(self, action):
-        array = np.asarray(action, dtype=np.float64)
-        if array.shape != (21,) or not np.isfinite(array).all():
-            raise ValueError(
-                f"action of shape {array.shape}: expected {self.action_space} with finite values"
-            )
+        # a ValueError naming the Box for a wrong shape, dtype (str, bool, complex) or NaN / inf
+        array = real_array(action, (21,), "action", self.action_space)
         s = self.SLICES
         return {
             "primitive": int(np.argmax(array[s["primitive"]])),

@@ -1,9 +1,13 @@
 """Read an ASM from a file or from text, safely, with every problem located.
 
 Files may come from strangers (the paper's RoboEarth outlook). Before lxml sees a byte, the input
-is size-limited, compressed input is refused and so is any DTD or entity declaration; lxml then
-runs with entity resolution, network access and DTD loading off. XInclude is never processed and
-``xsi:schemaLocation`` is never followed (unknown attributes are errors anyway).
+is size-limited, compressed input is refused and so is any DTD or entity declaration, a declared
+encoding other than UTF-8 (UTF-7 could hide a DTD from that check) and more than
+``MAX_NAMESPACES`` namespace declarations; lxml then reads the same UTF-8 text with entity
+resolution, network access and DTD loading off. XInclude is never processed and
+``xsi:schemaLocation`` is never followed (unknown attributes are errors anyway). Every rejection
+carries a line (line 1 for problems of the input as a whole); numbers are finite and within
+``MAX_MAGNITUDE``.
 
 Checks run in three passes, each reporting every problem it finds in document order:
 1. structure and values (this module), with messages that name the valid choices;
@@ -47,12 +51,20 @@ MAX_DEPTH = 12
 MAX_ATTRIBUTES = 16
 #: Elements in one document.
 MAX_ELEMENTS = 50_000
+#: Namespace declarations in one document (the ASM language uses none; counted in the text,
+#: before lxml builds its maps of them).
+MAX_NAMESPACES = 64
+#: Largest magnitude of a number in an ASM (metres, kg): a table-top plan needs far less, and the
+#: translator's sums of positions and offsets stay finite (run-time bindings have the same bound).
+MAX_MAGNITUDE = 1e3
 
 SHAPES = {"box": 3, "cylinder": 2, "sphere": 1}  # shape -> number of size values
 PARAMETER_TYPES = ("position",)
 
 _DECLARATION = re.compile(r"<!(DOCTYPE|ENTITY|ELEMENT|ATTLIST)", re.IGNORECASE)
 _COMPRESSED_MAGIC = (b"\x1f\x8b", b"BZh", b"\xfd7zXZ", b"PK\x03\x04", b"\x28\xb5\x2f\xfd")
+_XMLNS = re.compile(r"\sxmlns[:=\s]")
+_ENCODING = re.compile(r"""\A\s*<\?xml[^>]*?\sencoding\s*=\s*["']([^"']*)["']""")
 
 
 def _parse_error(reason: str, **kwargs) -> ASMError:
@@ -61,6 +73,9 @@ def _parse_error(reason: str, **kwargs) -> ASMError:
 
 def _secure_parser() -> etree.XMLParser:
     return etree.XMLParser(
+        # The text was decoded as UTF-8 and checked as such: libxml2 must read the same text, so
+        # an ``encoding="UTF-7"`` declaration cannot hide a ``<!DOCTYPE`` from that check.
+        encoding="utf-8",
         resolve_entities=False,
         no_network=True,
         load_dtd=False,
@@ -76,26 +91,46 @@ def _read_source(source: str | bytes | os.PathLike) -> tuple[bytes, str]:
     """The raw bytes of ``source`` and the name to report errors under."""
     if isinstance(source, bytes):
         return source, "<string>"
-    if isinstance(source, str) and source.lstrip().startswith("<"):
-        return source.encode("utf-8"), "<string>"
+    if isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<"):
+        try:
+            return source.encode("utf-8"), "<string>"
+        except UnicodeEncodeError as exc:  # a lone surrogate: no UTF-8 text can hold it
+            raise _parse_error(
+                f"not UTF-8 text (character {exc.start} is a lone surrogate)",
+                line=source.count("\n", 0, exc.start) + 1,
+            ) from None
     path = Path(source)
     try:
         with path.open("rb") as handle:
             data = handle.read(MAX_BYTES + 1)
-    except OSError as exc:
-        raise _parse_error(f"cannot read the file: {exc.strerror or exc}", file=str(path)) from None
+    except (OSError, ValueError) as exc:  # ValueError: a NUL or a lone surrogate in the path
+        reason = getattr(exc, "strerror", None) or exc
+        name = str(path) if str(path).isprintable() else ascii(str(path))[1:-1]
+        raise _parse_error(f"cannot read the file: {reason}", file=name) from None
     return data, str(path)
 
 
 def _safe_tree(data: bytes) -> etree._Element:
+    # Problems of the input as a whole are reported at line 1 (every rejection has a line).
     if len(data) > MAX_BYTES:
-        raise _parse_error(f"input larger than the limit of {MAX_BYTES} bytes; an ASM is a few KiB")
+        raise _parse_error(
+            f"input larger than the limit of {MAX_BYTES} bytes; an ASM is a few KiB", line=1
+        )
     if data.startswith(_COMPRESSED_MAGIC):
-        raise _parse_error("compressed input is not accepted; give the plain XML text")
+        raise _parse_error("compressed input is not accepted; give the plain XML text", line=1)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise _parse_error(f"not UTF-8 text (byte {exc.start}); ASM files are UTF-8 XML") from None
+        raise _parse_error(
+            f"not UTF-8 text (byte {exc.start}); ASM files are UTF-8 XML",
+            line=data.count(b"\n", 0, exc.start) + 1,
+        ) from None
+    declared = _ENCODING.match(text)
+    if declared and declared.group(1).lower().replace("_", "-") not in ("utf-8", "utf8"):
+        raise _parse_error(
+            f"encoding '{declared.group(1)}' declared; ASM files are UTF-8 XML",
+            line=text.count("\n", 0, declared.start(1)) + 1,
+        )
     found = _DECLARATION.search(text)
     if found:
         line = text.count("\n", 0, found.start()) + 1
@@ -103,10 +138,16 @@ def _safe_tree(data: bytes) -> etree._Element:
             f"'<!{found.group(1)}' is not allowed: ASMs take no DTD and no entity declarations",
             line=line,
         )
+    for count, found in enumerate(_XMLNS.finditer(text), start=1):
+        if count > MAX_NAMESPACES:
+            raise _parse_error(
+                f"more than {MAX_NAMESPACES} namespace declarations",
+                line=text.count("\n", 0, found.start()) + 1,
+            )
     try:
         root = etree.fromstring(text.encode("utf-8"), _secure_parser())
     except etree.XMLSyntaxError as exc:
-        line = exc.lineno or 0
+        line = max(exc.lineno or 1, 1)
         message = str(exc.msg if hasattr(exc, "msg") else exc)
         message = re.sub(r", line \d+, column \d+$", "", message)
         raise _parse_error(f"malformed XML: {message}", line=line) from None
@@ -115,14 +156,28 @@ def _safe_tree(data: bytes) -> etree._Element:
             raise _parse_error(f"more than {MAX_ELEMENTS} elements", line=element.sourceline or 0)
         if not isinstance(element.tag, str):
             raise _parse_error("entity references are not allowed", line=element.sourceline or 0)
-        if len(element.attrib) > MAX_ATTRIBUTES:
+        # Namespace declarations (xmlns:p="...") are attributes in the text but not in .attrib:
+        # they count towards the limit too.
+        attributes = len(element.attrib) + _declared_namespaces(element)
+        if attributes > MAX_ATTRIBUTES:
             raise _parse_error(
-                f"{len(element.attrib)} attributes; at most {MAX_ATTRIBUTES} allowed",
+                f"{attributes} attributes (namespace declarations included); at most "
+                f"{MAX_ATTRIBUTES} allowed",
                 line=element.sourceline or 0,
                 element=_tag(element),
             )
     _check_depth(root)
     return root
+
+
+def _declared_namespaces(element: etree._Element) -> int:
+    """How many namespace declarations ``element`` itself carries."""
+    nsmap = element.nsmap
+    if not nsmap:
+        return 0
+    parent = element.getparent()
+    inherited = parent.nsmap if parent is not None else {}
+    return sum(1 for prefix, uri in nsmap.items() if inherited.get(prefix) != uri)
 
 
 def _check_depth(root: etree._Element) -> None:
@@ -176,6 +231,13 @@ class _Reader:
             self.fail(
                 element,
                 f"{what}: expected exactly {expected} finite numbers, got '{(text or '').strip()}'",
+            )
+            return None
+        if any(abs(v) > MAX_MAGNITUDE for v in values):
+            self.fail(
+                element,
+                f"{what}: '{(text or '').strip()}' has a value beyond +-{MAX_MAGNITUDE:g} "
+                "(metres, kg)",
             )
             return None
         return values
@@ -316,6 +378,10 @@ class _Reader:
         values = self.numbers(element, element.text, 3, spec.name)
         if values is None:
             return None
+        if abs(math.sqrt(sum(v * v for v in values)) - 1.0) <= 1e-9:
+            # already a unit vector: kept as written, so that a written ASM reads back equal
+            # (normalising again could change the last bit)
+            return values
         try:
             return check_vector(spec, values)
         except ParameterError as exc:

@@ -16,12 +16,19 @@ preshape       Discrete(5)                 open, parallel, cylindrical, spherica
 Which keys a primitive reads follows from its declaration in :data:`mp_gym.vocabulary.PRIMITIVES`:
 ``position`` is the path of move / transport / place / push / slide, ``movement`` their motion type,
 ``tilt`` their approach direction,
-``preshape`` the hand shape of move and grasp; the rest is ignored for that primitive. Out-of-range
-values are clipped; non-finite values raise a ValueError before anything reaches MuJoCo.
+``preshape`` the hand shape of move and grasp; the rest is ignored for that primitive. Omitted keys
+take their zero (the first choice, the centre of the range).
+
+Bad actions never reach MuJoCo. Out-of-range values are clipped: a Box entry to [-1, 1], a
+discrete index to [0, n - 1]. A ValueError that names the expected space is raised for a non-finite
+value (NaN, inf), a wrong shape, a non-real dtype (bool, complex, str, object, datetime), a
+discrete value that is not a whole number (2.0 is read as 2; 2.5 is an error), an unknown key or
+an action that is not a mapping.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -76,31 +83,58 @@ def to_normalised(world: np.ndarray) -> np.ndarray:
     ).astype(np.float32)
 
 
-def _discrete(action: Mapping, key: str, n: int, space) -> int:
-    value = action.get(key, 0)
-    array = np.asarray(value)
-    if array.size != 1 or not np.issubdtype(array.dtype, np.number) or not np.isfinite(array).all():
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 120 else text[:117] + "..."
+
+
+def real_array(value, shape: tuple, what: str, space) -> np.ndarray:
+    """``value`` as a float64 array of ``shape`` with finite entries; a ValueError naming
+    ``space`` for anything else (wrong shape, NaN / inf, bool / complex / str / object dtype)."""
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError):  # e.g. a ragged list
+        array = np.asarray(None)
+    if array.dtype.kind not in "iuf":
         raise ValueError(
-            f"action[{key!r}] = {value!r}: expected an integer in [0, {n - 1}]; "
+            f"{what} = {_short(value)}: expected {shape} real numbers, got dtype "
+            f"{array.dtype}; the action space is {space}"
+        )
+    if array.shape != shape:
+        raise ValueError(
+            f"{what} = {_short(value)}: expected shape {shape}, got {array.shape}; "
             f"the action space is {space}"
         )
-    return int(np.clip(int(array.reshape(())), 0, n - 1))
+    array = array.astype(np.float64)
+    if not np.isfinite(array).all():
+        raise ValueError(
+            f"{what} = {_short(value)}: expected finite numbers (no NaN or inf); "
+            f"the action space is {space}"
+        )
+    return array
+
+
+def _discrete(action: Mapping, key: str, n: int, space) -> int:
+    value = action.get(key, 0)
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError):
+        array = np.asarray(None)
+    ok = array.size == 1 and array.dtype.kind in "iuf"
+    if ok:
+        number = array.reshape(()).item()
+        ok = math.isfinite(number) and float(number).is_integer()
+    if not ok:
+        raise ValueError(
+            f"action[{key!r}] = {_short(value)}: expected an integer in [0, {n - 1}]; "
+            f"the action space is {space}"
+        )
+    return min(max(int(number), 0), n - 1)
 
 
 def _box(action: Mapping, key: str, shape: tuple, space) -> np.ndarray:
     value = action.get(key, np.zeros(shape, np.float32))
-    try:
-        array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"action[{key!r}] = {value!r}: expected {shape} floats; the action space is {space}"
-        ) from None
-    if array.shape != shape or not np.isfinite(array).all():
-        raise ValueError(
-            f"action[{key!r}] = {value!r}: expected {shape} finite floats in "
-            f"[-1, 1]; the action space is {space}"
-        )
-    return np.clip(array, -1.0, 1.0)
+    return np.clip(real_array(value, shape, f"action[{key!r}]", space), -1.0, 1.0)
 
 
 def decode_action(action, space: spaces.Dict) -> tuple[Primitive, dict]:
@@ -110,9 +144,12 @@ def decode_action(action, space: spaces.Dict) -> tuple[Primitive, dict]:
             f"action {action!r}: expected a dict; the action space is {space} "
             "(wrap the env in mp_gym.wrappers.FlattenPrimitiveAction for a Box)"
         )
-    unknown = set(action) - set(space.spaces)
+    unknown = [key for key in action if key not in space.spaces]
     if unknown:
-        raise ValueError(f"action keys {sorted(unknown)} unknown; valid: {sorted(space.spaces)}")
+        raise ValueError(
+            f"action keys {sorted(map(repr, unknown))} unknown; valid: {sorted(space.spaces)}; "
+            f"the action space is {space}"
+        )
     primitive = PRIMITIVE_LIST[_discrete(action, "primitive", len(PRIMITIVE_LIST), space)]
     position = to_world(_box(action, "position", (3,), space))
     yaw = float(_box(action, "yaw", (1,), space)[0]) * MAX_YAW_DEG
