@@ -1,0 +1,391 @@
+"""Train a Stable-Baselines3 learner on an mp-gym env: one action = one primitive with parameters.
+
+    python baselines/train.py --env GraspRobustness-Tombatossals-v0 --algo hybrid_ppo \\
+        --timesteps 20000 --seed 0 --out /tmp/runs/gr_hybrid [--n-envs 2] [--max-wall-s 1800]
+
+Algorithms and the action each sees:
+
+=============  ================================================================================
+ppo, sac       the flat RAPS-style Box(21) of :class:`mp_gym.wrappers.FlattenPrimitiveAction`
+               (argmax over logits for the discrete parts)
+maskable_ppo   MaskablePPO (sb3-contrib) on a MultiDiscrete discretisation of the Dict action
+               (:class:`DiscretePrimitiveAction`), the primitive mask applied to its first part
+hybrid_ppo     PPO with :class:`hybrid_ppo.HybridPolicy` on the Dict action: masked categorical
+               over primitives, per-primitive Gaussian / categorical parameters
+=============  ================================================================================
+
+Observations are normalised by VecNormalize (its statistics are saved beside the model; rewards
+are left as the env gives them). ``--n-envs K`` > 1 runs the envs in SubprocVecEnv workers.
+Writes to ``--out``: ``model.zip``, ``vecnormalize.pkl``, ``checkpoints/``, ``episodes.csv`` (one
+row per finished training episode: timesteps, success, return, length, removed) and ``run.json``
+(the settings, the timesteps done, the wall time). ``--max-wall-s`` stops training early, at the
+end of a rollout, so a run fits a wall-time budget on a shared machine (run.json says so).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+ALGOS = ("ppo", "sac", "maskable_ppo", "hybrid_ppo")
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def code_hash() -> str:
+    """A short hash of the simulator's source and assets (mp_gym/**/*.py, envs/assets/**/*.xml):
+    results that name different hashes ran on different env code (the repository is edited
+    while runs go on)."""
+    import hashlib
+
+    digest = hashlib.sha256()
+    files = sorted([*ROOT.glob("mp_gym/**/*.py"), *ROOT.glob("envs/assets/**/*.xml")])
+    for path in files:
+        digest.update(str(path.relative_to(ROOT)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:12]
+
+
+# -- env wrappers ----------------------------------------------------------------------------------
+
+
+class TaskOutcome(gym.Wrapper):
+    """Adds ``info["is_success"]`` and ``info["removed"]`` uniformly across the tasks.
+
+    GraspRobustness and PushPick report ``is_success`` themselves; BoxEmpty succeeds when the box
+    is empty (its termination), and ``removed`` counts the objects no longer in the box.
+    """
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self._start = info.get("in_box")
+        return obs, self._add(info, False)
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        return obs, reward, terminated, truncated, self._add(info, terminated)
+
+    def _add(self, info, terminated):
+        info = dict(info)
+        if "in_box" in info:
+            info["is_success"] = bool(terminated and info["in_box"] == 0)
+            info["removed"] = int(self._start - info["in_box"])
+        else:
+            info["is_success"] = bool(info.get("is_success", False))
+            info["removed"] = int(info["is_success"])
+        return info
+
+
+class DiscretePrimitiveAction(gym.ActionWrapper):
+    """The Dict action as MultiDiscrete: primitive, position bins (3 axes), yaw, tilt (2),
+    movement, preshape; bins are evenly spaced over [-1, 1]. ``action_masks()`` is MaskablePPO's
+    concatenated mask (the primitive mask, then all-valid for the other parts)."""
+
+    def __init__(self, env: gym.Env, position_bins: int = 11, angle_bins: int = 5) -> None:
+        super().__init__(env)
+        self.pos_bins, self.ang_bins = position_bins, angle_bins
+        p, a = position_bins, angle_bins
+        self.action_space = spaces.MultiDiscrete([7, p, p, p, a, a, a, 3, 5])
+
+    def action(self, action):
+        a = np.asarray(action, dtype=np.int64)
+        pos = np.linspace(-1, 1, self.pos_bins)
+        ang = np.linspace(-1, 1, self.ang_bins)
+        return {
+            "primitive": int(a[0]),
+            "position": pos[a[1:4]].astype(np.float32),
+            "yaw": ang[a[4:5]].astype(np.float32),
+            "tilt": ang[a[5:7]].astype(np.float32),
+            "movement": int(a[7]),
+            "preshape": int(a[8]),
+        }
+
+    def action_masks(self) -> np.ndarray:
+        rest = int(self.action_space.nvec[1:].sum())
+        return np.concatenate([self.env.unwrapped.action_masks(), np.ones(rest, dtype=bool)])
+
+
+def wrap(env: gym.Env, algo: str) -> gym.Env:
+    """The task env made ready for ``algo`` (the outcome info added first)."""
+    from mp_gym.wrappers import FlattenPrimitiveAction
+
+    env = TaskOutcome(env)
+    if algo in ("ppo", "sac"):
+        return FlattenPrimitiveAction(env)
+    if algo == "maskable_ppo":
+        return DiscretePrimitiveAction(env)
+    if algo == "hybrid_ppo":
+        from hybrid_ppo import wrap_hybrid
+
+        return wrap_hybrid(env)
+    raise ValueError(f"unknown algo {algo!r}; valid: {', '.join(ALGOS)}")
+
+
+def make_env(env_id: str, algo: str, seed: int, rank: int, env_kwargs: dict | None = None):
+    def thunk():
+        import torch
+
+        import mp_gym  # noqa: F401  (registers the envs)
+
+        torch.set_num_threads(1)
+        env = wrap(gym.make(env_id, **(env_kwargs or {})), algo)
+        env.reset(seed=seed + 1000 * rank)
+        env.action_space.seed(seed + 1000 * rank)
+        return env
+
+    return thunk
+
+
+def make_vec_env(env_id: str, algo: str, seed: int, n_envs: int, env_kwargs=None):
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
+
+    thunks = [make_env(env_id, algo, seed, rank, env_kwargs) for rank in range(n_envs)]
+    venv = SubprocVecEnv(thunks) if n_envs > 1 else DummyVecEnv(thunks)
+    return VecMonitor(venv, info_keywords=("is_success", "removed"))
+
+
+def normalize(venv, algo: str, training: bool = True):
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    keys = ["observation"] if algo == "hybrid_ppo" else None
+    return VecNormalize(
+        venv, training=training, norm_obs=True, norm_reward=False, clip_obs=10.0, norm_obs_keys=keys
+    )
+
+
+# -- the learners ---------------------------------------------------------------------------------
+
+
+#: Hyperparameters per algorithm (sized for episodes of a few primitives and ~10-20 steps/s).
+HYPERS = {
+    "ppo": dict(
+        n_steps=128,
+        batch_size=64,
+        n_epochs=10,
+        learning_rate=3e-4,
+        gamma=0.95,
+        gae_lambda=0.95,
+        ent_coef=0.01,
+        policy_kwargs=dict(net_arch=[128, 128], log_std_init=-2.0),
+    ),
+    "hybrid_ppo": dict(
+        n_steps=128,
+        batch_size=64,
+        n_epochs=10,
+        learning_rate=3e-4,
+        gamma=0.95,
+        gae_lambda=0.95,
+        ent_coef=0.01,
+        policy_kwargs=dict(net_arch=[128, 128], log_std_init=-2.0),
+    ),
+    "maskable_ppo": dict(
+        n_steps=128,
+        batch_size=64,
+        n_epochs=10,
+        learning_rate=3e-4,
+        gamma=0.95,
+        gae_lambda=0.95,
+        ent_coef=0.01,
+        policy_kwargs=dict(net_arch=[128, 128]),
+    ),
+    "sac": dict(
+        learning_starts=500,
+        buffer_size=100_000,
+        batch_size=256,
+        train_freq=1,
+        gradient_steps=1,
+        gamma=0.95,
+        policy_kwargs=dict(net_arch=[128, 128], log_std_init=-2.0),
+    ),
+}
+
+
+def build_model(algo: str, venv, seed: int, tensorboard: str | None, overrides: dict):
+    hyper = {**HYPERS[algo], **overrides}
+    if algo in ("ppo", "hybrid_ppo", "maskable_ppo"):
+        # n_steps is per env; a batch must divide the rollout
+        hyper["batch_size"] = min(hyper["batch_size"], hyper["n_steps"] * venv.num_envs)
+    common = dict(seed=seed, verbose=0, tensorboard_log=tensorboard, device="cpu")
+    if algo == "ppo":
+        from stable_baselines3 import PPO
+
+        return PPO("MlpPolicy", venv, **common, **hyper)
+    if algo == "hybrid_ppo":
+        from hybrid_ppo import HybridPolicy
+        from stable_baselines3 import PPO
+
+        return PPO(HybridPolicy, venv, **common, **hyper)
+    if algo == "maskable_ppo":
+        from sb3_contrib import MaskablePPO
+
+        return MaskablePPO("MlpPolicy", venv, **common, **hyper)
+    if algo == "sac":
+        from stable_baselines3 import SAC
+
+        return SAC("MlpPolicy", venv, **common, **hyper)
+    raise ValueError(f"unknown algo {algo!r}; valid: {', '.join(ALGOS)}")
+
+
+def load_model(algo: str, path):
+    """Load a model saved by :func:`main`."""
+    if algo in ("ppo", "hybrid_ppo"):
+        from stable_baselines3 import PPO
+
+        if algo == "hybrid_ppo":
+            import hybrid_ppo  # noqa: F401  (the policy class the zip names)
+        return PPO.load(path, device="cpu")
+    if algo == "maskable_ppo":
+        from sb3_contrib import MaskablePPO
+
+        return MaskablePPO.load(path, device="cpu")
+    from stable_baselines3 import SAC
+
+    return SAC.load(path, device="cpu")
+
+
+# -- callbacks ------------------------------------------------------------------------------------
+
+
+def callbacks(out: Path, total: int, n_envs: int, checkpoint_every: int, max_wall_s: float | None):
+    from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
+
+    class Progress(BaseCallback):
+        """A progress bar (tqdm; a text line without it), the episode log and the wall budget."""
+
+        def _on_training_start(self) -> None:
+            self.t0 = time.time()
+            self.stopped_early = False
+            self.file = open(out / "episodes.csv", "w", newline="")  # noqa: SIM115
+            self.writer = csv.writer(self.file)
+            self.writer.writerow(["timesteps", "wall_s", "success", "return", "length", "removed"])
+            self.recent: list[float] = []
+            try:
+                from tqdm import tqdm
+
+                self.bar = tqdm(total=total, unit="step", dynamic_ncols=True)
+            except ImportError:
+                self.bar = None
+            self.last = 0
+
+        def _on_step(self) -> bool:
+            if self.stopped_early:  # the first step of the rollout after the wall budget
+                return False
+            for info in self.locals.get("infos", []):
+                ep = info.get("episode")
+                if ep is None:
+                    continue
+                success = float(info.get("is_success", False))
+                self.recent = [*self.recent[-49:], success]
+                self.writer.writerow(
+                    [
+                        self.num_timesteps,
+                        round(time.time() - self.t0, 2),
+                        int(success),
+                        round(float(ep["r"]), 4),
+                        int(ep["l"]),
+                        int(info.get("removed", 0)),
+                    ]
+                )
+            done = self.num_timesteps - self.last
+            self.last = self.num_timesteps
+            rate = f"{np.mean(self.recent):.2f}" if self.recent else "-"
+            if self.bar is not None:
+                self.bar.update(done)
+                self.bar.set_postfix_str(f"success(last 50)={rate}", refresh=False)
+            elif self.num_timesteps % max(1, 50 * n_envs) < n_envs:
+                print(f"{self.num_timesteps}/{total} steps, success(last 50)={rate}", flush=True)
+            return True
+
+        def _on_rollout_end(self) -> None:
+            self.file.flush()
+            if max_wall_s is not None and time.time() - self.t0 > max_wall_s:
+                self.stopped_early = True
+
+        def _on_training_end(self) -> None:
+            self.file.close()
+            if self.bar is not None:
+                self.bar.close()
+
+    progress = Progress()
+    ckpt = CheckpointCallback(
+        save_freq=max(1, checkpoint_every // n_envs),
+        save_path=str(out / "checkpoints"),
+        name_prefix="model",
+        save_vecnormalize=True,
+    )
+    return progress, [progress, ckpt]
+
+
+# -- main -----------------------------------------------------------------------------------------
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--env", required=True, help="e.g. GraspRobustness-Tombatossals-v0")
+    p.add_argument("--algo", required=True, choices=ALGOS)
+    p.add_argument("--timesteps", type=int, required=True, help="primitive steps (all envs)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", required=True, type=Path, help="directory for the model and logs")
+    p.add_argument("--n-envs", type=int, default=1)
+    p.add_argument("--tensorboard", action="store_true", help="log to OUT/tb (needs tensorboard)")
+    p.add_argument("--checkpoint-every", type=int, default=5000, help="steps between checkpoints")
+    p.add_argument("--max-wall-s", type=float, default=None, help="stop after this wall time")
+    p.add_argument(
+        "--hyper", default="{}", help='JSON overrides of the hyperparameters, e.g. {"n_steps": 64}'
+    )
+    return p.parse_args(argv)
+
+
+def main(argv=None) -> dict:
+    import torch
+
+    args = parse_args(argv)
+    torch.set_num_threads(1)
+    out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    started_on = code_hash()
+    overrides = json.loads(args.hyper)
+    venv = normalize(make_vec_env(args.env, args.algo, args.seed, args.n_envs), args.algo)
+    tb = str(out / "tb") if args.tensorboard else None
+    model = build_model(args.algo, venv, args.seed, tb, overrides)
+    progress, cbs = callbacks(
+        out, args.timesteps, args.n_envs, args.checkpoint_every, args.max_wall_s
+    )
+    t0 = time.time()
+    try:
+        model.learn(total_timesteps=args.timesteps, callback=cbs)
+    finally:
+        wall = time.time() - t0
+        model.save(out / "model.zip")
+        venv.save(str(out / "vecnormalize.pkl"))
+        venv.close()
+    hyper = {**HYPERS[args.algo], **overrides}
+    run = {
+        "env": args.env,
+        "algo": args.algo,
+        "timesteps": int(model.num_timesteps),
+        "timesteps_requested": args.timesteps,
+        "stopped_by_wall_budget": bool(progress.stopped_early),
+        "wall_s": round(wall, 1),
+        "wall_s_per_1000_steps": round(1000 * wall / max(1, model.num_timesteps), 1),
+        "seed": args.seed,
+        "n_envs": args.n_envs,
+        "hyperparameters": json.loads(json.dumps(hyper, default=str)),
+        "code_hash": started_on,
+    }
+    (out / "run.json").write_text(json.dumps(run, indent=2) + "\n")
+    print(json.dumps(run))
+    return run
+
+
+if __name__ == "__main__":
+    main()
