@@ -1,0 +1,482 @@
+"""Approach-vector strategies of the box-emptying task (Sec. 5.2, Fig. 14-17) and the pick and place
+loop that executes them with the env's primitives.
+
+A strategy proposes the next :class:`Approach` (a top grasp: where the hand starts, its roll, and
+whether it must first move down until contact) from what the robot senses, and says when it is
+done. :func:`empty_box` runs the loop of Fig. 14 until the strategy is done or the attempt bound
+is reached, and counts the attempts per object removed.
+
+- :class:`RandomBlind`: top grasps uniformly at random inside the known box. It senses nothing,
+  so it cannot tell when the box is empty: as in the paper, "a person" decides the end; here that
+  person is the simulator's ground truth (no object in the box), the only ground truth any
+  strategy reads.
+- :class:`BlindExploration`: a raster over the known box of moves down until contact (the place
+  primitive: F/T contact). Proprioception tells the box bottom from an object, since the box
+  pose is known: a contact above the bottom is an object, and the approach is generated over the
+  contact (the tactile centroid of the touching finger, or the palm). On the bottom, the hand
+  moves along the bottom with its fingers (the robust grasp's sliding close) until the tactile
+  sensors feel an object. The task ends after a whole pass over the box finds nothing.
+- :class:`Vision`: the head depth camera's cloud, a pass-through filter on the box bounds, the
+  background (box floor and walls) removed, clusters; the centroid of a random cluster approached
+  from the top, the hand's roll across the cluster's narrow axis. Ends when no cluster is left.
+
+Ground truth in the loop (:func:`empty_box`) is read for the record only (objects remaining per
+attempt, the box emptied), never to decide an approach.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mp_gym.envs.spaces import MAX_YAW_DEG, to_normalised
+
+#: Primitive indices of the env's action space (mp_gym.envs.spaces.PRIMITIVE_LIST).
+MOVE, TRANSPORT, PLACE, GRASP, RELEASE = 0, 1, 2, 5, 6
+FREE, GUARDED = 0, 1
+CYLINDRICAL = 2
+#: Height (m) of the tool centre point when moving across the cell: clears the tallest object.
+TRANSIT_Z = 0.30
+#: Open fingertips reach this far (m) below the tool centre point (the Tombatossals README).
+FINGER_REACH = 0.038
+#: Where the depth camera's view of the box is clear of the arm (tool centre point, yaw deg).
+VIEW_POSE = ((-0.22, -0.18, TRANSIT_Z), -45.0)
+#: Half-size (m) of the open hand's footprint along the opposition axis (outer faces of the
+#: fingers) and the half opening between the pads, from the Tombatossals model.
+HAND_HALF_SPAN = 0.07
+PAD_HALF_OPENING = 0.048
+#: Above the tray's centre; placed until contact, then released.
+TRAY_XY = (0.0, 0.14)
+
+
+@dataclass(frozen=True)
+class Approach:
+    """A top-grasp approach vector: the tool centre point (world, m) where the grasp starts, the
+    hand's roll (deg, hand x = the fingers' opposition axis, from world x) and how the hand gets
+    there (``mode``)."""
+
+    position: tuple[float, float, float]
+    yaw: float = 0.0
+    #: "above": move there, then grasp; "descend": from above, move down until contact, then
+    #: grasp; "here": grasp from where the hand is (it is there already).
+    mode: str = "above"
+    #: Whether this grasp counts as an attempt whatever it touches (False: only when the fingers
+    #: close on something, i.e. the exploration found an object).
+    always_counts: bool = True
+    source: str = ""
+
+
+@dataclass
+class Outcome:
+    """What the robot senses of an attempt (no ground truth)."""
+
+    touched: bool  # the fingers closed on something (proprioception: aperture)
+    lifted: bool  # held stable after the lift (tactile and finger joints)
+    contact_z: float | None = None  # tool centre point height of the descent's contact
+    events: list[str] = field(default_factory=list)
+
+
+# -- the robot's moves with env primitives -----------------------------------------------------
+
+
+class Arm:
+    """The env primitives of Fig. 14 for one env (``env.unwrapped`` of BoxEmpty)."""
+
+    def __init__(self, env) -> None:
+        self.env = env
+        self.u = env.unwrapped
+        self.steps = 0
+
+    def step(self, **action) -> dict:
+        if "position" in action:
+            action["position"] = to_normalised(np.asarray(action["position"], dtype=float))
+        if "yaw" in action:
+            action["yaw"] = np.array([np.clip(action["yaw"] / MAX_YAW_DEG, -1, 1)], np.float32)
+        self.steps += 1
+        _, _, _, _, info = self.env.step(action)
+        return info
+
+    def tcp(self) -> np.ndarray:
+        return self.u.robot.arm.tcp_pose()[0].copy()
+
+    def move(self, xyz, yaw=None, movement=FREE, preshape=CYLINDRICAL) -> dict:
+        action = {"primitive": MOVE, "position": xyz, "movement": movement, "preshape": preshape}
+        if yaw is not None:
+            action["yaw"] = yaw
+        return self.step(**action)
+
+    def descend_until_contact(self, xy, floor_z: float) -> float | None:
+        """Move down from the present height until the wrist F/T feels a contact (the place
+        primitive, Eq. 4); the tool centre point height at the contact, None without one."""
+        target = (xy[0], xy[1], floor_z + FINGER_REACH + 0.09)
+        info = self.step(primitive=PLACE, position=target, movement=GUARDED)
+        return float(self.tcp()[2]) if info["event"] == "success" else None
+
+    def open_and_retreat(self) -> None:
+        self.step(primitive=RELEASE)
+
+    def view(self) -> None:
+        xyz, yaw = VIEW_POSE
+        self.move(xyz, yaw)
+
+
+def _wrap_yaw(deg: float) -> float:
+    """The same opposition axis with the roll in [-90, 90) (the hand is symmetric enough)."""
+    return float((deg + 90.0) % 180.0 - 90.0)
+
+
+# -- perception for the vision strategy ----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Segment:
+    centroid: np.ndarray  # (3,)
+    top: float
+    yaw: float  # deg: roll that puts the opposition axis across the segment's narrow axis
+    width: float  # extent (m) of its points along that opposition axis
+    count: int
+
+
+def box_segments(
+    points: np.ndarray,
+    box,
+    *,
+    wall_margin: float = 0.012,
+    floor_margin: float = 0.006,
+    height: float = 0.40,
+    cell: float = 0.01,
+    max_step: float = 0.008,
+    min_points: int = 12,
+) -> list[Segment]:
+    """Objects in the box from a world-frame depth cloud.
+
+    Pass-through filter on the box's inner bounds (shrunk by ``wall_margin``: the walls' inner
+    faces are background) from ``floor_margin`` above the box floor (the floor is background) up
+    to ``height``; then region growing on a height map of ``cell`` grid cells: neighbouring cells
+    (8-connected) belong together when their highest points differ by at most ``max_step``. Unlike
+    plain connected components (:func:`mp_gym.perception.clusters`), this splits touching objects
+    of different heights, which a cluttered box is full of.
+    """
+    lo = np.array(
+        [box.lower[0] + wall_margin, box.lower[1] + wall_margin, box.lower[2] + floor_margin]
+    )
+    hi = np.array([box.upper[0] - wall_margin, box.upper[1] - wall_margin, height])
+    pts = points[np.all((points >= lo) & (points <= hi), axis=1)]
+    if len(pts) == 0:
+        return []
+    ij = np.floor((pts[:, :2] - lo[:2]) / cell).astype(int)
+    cells: dict[tuple[int, int], list[int]] = {}
+    for k, key in enumerate(map(tuple, ij)):
+        cells.setdefault(key, []).append(k)
+    top = {c: float(pts[v, 2].max()) for c, v in cells.items()}
+    seen: set[tuple[int, int]] = set()
+    found = []
+    for start in sorted(cells, key=lambda c: -top[c]):  # grow from the highest cells
+        if start in seen:
+            continue
+        seen.add(start)
+        queue, members = deque([start]), []
+        while queue:
+            c = queue.popleft()
+            members.append(c)
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    n = (c[0] + dx, c[1] + dy)
+                    if n in cells and n not in seen and abs(top[n] - top[c]) <= max_step:
+                        seen.add(n)
+                        queue.append(n)
+        index = [k for c in members for k in cells[c]]
+        if len(index) < min_points:
+            continue
+        group = pts[index]
+        xy = group[:, :2] - group[:, :2].mean(axis=0)
+        # principal axes of the footprint: the fingers close across the narrow one
+        _, vecs = np.linalg.eigh(xy.T @ xy)
+        minor = vecs[:, 0]
+        yaw = _wrap_yaw(np.degrees(np.arctan2(minor[1], minor[0])))
+        along = xy @ minor
+        width = float(along.max() - along.min()) + cell / 2
+        found.append(Segment(group.mean(axis=0), float(group[:, 2].max()), yaw, width, len(index)))
+    return found
+
+
+# -- strategies ----------------------------------------------------------------------------------
+
+
+class Strategy:
+    name = ""
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        self.rng = rng
+
+    def next_approach(self, arm: Arm) -> Approach | None:
+        """The next approach, or None when the strategy decides the box is empty."""
+        raise NotImplementedError
+
+    def feedback(self, approach: Approach, outcome: Outcome) -> None:
+        """What the attempt sensed."""
+
+
+class RandomBlind(Strategy):
+    """Uniform top grasps inside the known box (position and roll); a person ends the run."""
+
+    name = "random_blind"
+
+    def __init__(self, rng, *, margin: float = 0.02) -> None:
+        super().__init__(rng)
+        self.margin = margin
+
+    def next_approach(self, arm: Arm) -> Approach | None:
+        if not arm.u.in_box():  # "the person": the only ground truth a strategy reads
+            return None
+        box = arm.u.world.box
+        lo = np.asarray(box.lower[:2]) + self.margin
+        hi = np.asarray(box.upper[:2]) - self.margin
+        x, y = self.rng.uniform(lo, hi)
+        yaw = float(self.rng.uniform(-90.0, 90.0))
+        return Approach((float(x), float(y), TRANSIT_Z), yaw, mode="descend", source="random")
+
+
+class BlindExploration(Strategy):
+    """A raster of moves down to contact over the known box (Fig. 16(a)); an object contact gives
+    the approach, a bottom contact starts a move along the bottom (the fingers' sliding close)
+    until a tactile contact. Ends after a whole pass finds nothing.
+
+    Args:
+        spacing: metres between the raster's probes.
+        retries: approaches over one contact location before the raster moves on.
+        bottom_tolerance: a contact this far (m) above the known bottom is an object.
+    """
+
+    name = "blind_exploration"
+
+    def __init__(
+        self,
+        rng,
+        *,
+        spacing: float = 0.04,
+        retries: int = 3,
+        bottom_tolerance: float = 0.012,
+        yaw: float = 0.0,
+    ) -> None:
+        super().__init__(rng)
+        self.spacing = spacing
+        self.retries = retries
+        self.bottom_tolerance = bottom_tolerance
+        self.yaw = yaw
+        self._grid: list[tuple[float, float]] = []
+        self._index = 0
+        self._empty_probes = 0
+        self._pending: Approach | None = None
+        self._here = 0
+        self._tries: dict[int, int] = {}
+
+    def _raster(self, box) -> list[tuple[float, float]]:
+        # the open hand's footprint (fingers +-7 cm along its x, +-3.5 cm across) kept inside
+        # the known walls, so the fingertips land on the bottom, not on a wall
+        half = (
+            np.array([HAND_HALF_SPAN, 0.035])
+            if abs(self.yaw) < 45
+            else np.array([0.035, HAND_HALF_SPAN])
+        )
+        lo = np.asarray(box.lower[:2]) + half - 0.01
+        hi = np.asarray(box.upper[:2]) - half + 0.01
+        xs = np.linspace(lo[0], hi[0], max(2, int(np.ceil((hi[0] - lo[0]) / self.spacing)) + 1))
+        ys = np.linspace(lo[1], hi[1], max(2, int(np.ceil((hi[1] - lo[1]) / self.spacing)) + 1))
+        grid = []
+        for i, y in enumerate(ys):  # boustrophedon, as Fig. 16(a)
+            for x in xs if i % 2 == 0 else xs[::-1]:
+                grid.append((float(x), float(y)))
+        return grid
+
+    def next_approach(self, arm: Arm) -> Approach | None:
+        box = arm.u.world.box
+        if not self._grid:
+            self._grid = self._raster(box)
+        if self._pending is not None:
+            approach, self._pending = self._pending, None
+            return approach
+        floor = box.lower[2]
+        bottom_tcp = floor + FINGER_REACH
+        while self._empty_probes < len(self._grid):
+            self._here = self._index % len(self._grid)
+            x, y = self._grid[self._here]
+            self._index += 1
+            arm.move((x, y, TRANSIT_Z), self.yaw)
+            z = arm.descend_until_contact((x, y), floor)
+            if z is None:  # no contact in reach (cannot happen over a bottom): next probe
+                arm.move((x, y, TRANSIT_Z), self.yaw)
+                self._empty_probes += 1
+                continue
+            cx, cy = self._contact_xy(arm)
+            on_wall = not box.contains((cx, cy, 0.0), margin=-0.002, xy_only=True)
+            if z > bottom_tcp + self.bottom_tolerance and not on_wall:
+                # proprioception: above the known bottom and inside the known walls, an
+                # object. Approach over the contact.
+                # centred over the contact, as far as the open fingers stay off the walls
+                gx, gy = np.array(self._grid).T
+                cx = float(np.clip(cx, gx.min(), gx.max()))
+                cy = float(np.clip(cy, gy.min(), gy.max()))
+                arm.move((x, y, z + 0.03), movement=GUARDED)
+                return Approach((cx, cy, z + 0.03), self.yaw, source="object_contact")
+            if on_wall:  # the box itself: next probe
+                arm.move((x, y, TRANSIT_Z), self.yaw)
+                self._empty_probes += 1
+                continue
+            # the bottom: move along it with the fingers until a tactile contact (the grasp)
+            return Approach(
+                (x, y, z), self.yaw, mode="here", always_counts=False, source="bottom_sweep"
+            )
+        return None
+
+    def _contact_xy(self, arm: Arm) -> tuple[float, float]:
+        """Where the hand touched: the force-weighted tactile centroid of the touching fingers,
+        or the palm's position when only the wrist F/T felt it."""
+        tactile = arm.u.robot.sensors.tactile()
+        points = [c for force, c in tactile.values() if force >= 0.3 and np.all(np.isfinite(c))]
+        pos = arm.tcp()
+        if points:
+            c = np.mean(points, axis=0)
+            return float(c[0]), float(c[1])
+        return float(pos[0]), float(pos[1])
+
+    def feedback(self, approach: Approach, outcome: Outcome) -> None:
+        if outcome.touched or outcome.lifted:
+            self._empty_probes = 0
+        else:
+            self._empty_probes += 1
+            return
+        tries = self._tries.get(self._here, 0)
+        if outcome.lifted:
+            self._tries[self._here] = 0
+        if not outcome.lifted and tries < self.retries:
+            # the object is still about here: probe this spot again before moving on
+            self._tries[self._here] = tries + 1
+            self._index = max(self._index - 1, 0)
+        elif not outcome.lifted:
+            self._tries[self._here] = 0
+
+
+class Vision(Strategy):
+    """The depth cloud segmented inside the box; a random object's centroid from the top."""
+
+    name = "vision"
+
+    def __init__(self, rng, *, clearance: float = 0.015) -> None:
+        super().__init__(rng)
+        self.clearance = clearance
+        self.last_segments: list[Segment] = []
+
+    def next_approach(self, arm: Arm) -> Approach | None:
+        from mp_gym.perception import point_cloud
+
+        arm.view()
+        segments = box_segments(point_cloud(arm.u.robot), arm.u.world.box)
+        self.last_segments = segments
+        if not segments:
+            return None
+        chosen = segments[int(self.rng.integers(len(segments)))]
+        x, y = clear_of_walls(chosen, arm.u.world.box)
+        z = chosen.top + FINGER_REACH + self.clearance
+        return Approach((x, y, float(z)), chosen.yaw, source="cluster")
+
+
+def clear_of_walls(segment: Segment, box) -> tuple[float, float]:
+    """The grasp centre shifted along the opposition axis, away from a wall the open fingers
+    would land on, as far as the object stays between the pads."""
+    c = np.asarray(segment.centroid[:2], dtype=float)
+    a = np.radians(segment.yaw)
+    axis = np.array([np.cos(a), np.sin(a)])
+    room = max(0.0, PAD_HALF_OPENING - segment.width / 2 - 0.004)
+    lo = np.asarray(box.lower[:2]) + 0.004
+    hi = np.asarray(box.upper[:2]) - 0.004
+    shift = 0.0
+    for sign in (1.0, -1.0):  # each finger side's outer face must stay inside the walls
+        tip = c + sign * HAND_HALF_SPAN * axis
+        over = np.maximum(tip - hi, 0.0) + np.minimum(tip - lo, 0.0)
+        for k in range(2):
+            if abs(axis[k]) > 0.3 and over[k] != 0.0:
+                need = -over[k] / axis[k]  # metres along the axis that bring that face inside
+                shift = need if abs(need) > abs(shift) else shift
+    c = c + float(np.clip(shift, -room, room)) * axis
+    return float(c[0]), float(c[1])
+
+
+STRATEGIES = {cls.name: cls for cls in (RandomBlind, BlindExploration, Vision)}
+
+
+# -- the pick and place loop (Fig. 14) ------------------------------------------------------------
+
+
+def attempt(arm: Arm, approach: Approach) -> Outcome:
+    """Approach, grasp, lift; if held, carry to the tray, place and release; else open."""
+    x, y, z = approach.position
+    yaw = approach.yaw
+    floor = arm.u.world.box.lower[2]
+    contact = None
+    if approach.mode == "descend":
+        arm.move((x, y, TRANSIT_Z), yaw)
+        contact = arm.descend_until_contact((x, y), floor)
+    elif approach.mode == "above":
+        arm.move((x, y, max(z, TRANSIT_Z)), yaw)
+        arm.move((x, y, z), yaw, movement=GUARDED)
+    info = arm.step(primitive=GRASP, preshape=CYLINDRICAL)
+    touched = arm.u.robot.hand.aperture() > 0.012 or "grasp_stable" in info["events"]
+    info = arm.step(primitive=TRANSPORT, position=(x, y, TRANSIT_Z), movement=GUARDED)
+    lifted = info["event"] == "success" and "grasp_stable" in info["events"]
+    events = list(info["events"])
+    if lifted:
+        arm.step(primitive=TRANSPORT, position=(*TRAY_XY, TRANSIT_Z), movement=FREE)
+        arm.step(primitive=PLACE, position=(*TRAY_XY, 0.12), movement=GUARDED)
+    arm.open_and_retreat()
+    arm.move((*arm.tcp()[:2], TRANSIT_Z))
+    return Outcome(touched=bool(touched), lifted=bool(lifted), contact_z=contact, events=events)
+
+
+def empty_box(
+    env, strategy: Strategy, *, max_attempts: int = 150, max_primitives: int = 6000
+) -> dict:
+    """Run the pick and place loop until the strategy is done or a bound is reached.
+
+    Returns per run: ``attempts_by_remaining`` (objects in the box when the attempts were made ->
+    attempts until that number dropped), ``attempts``, ``emptied``, ``stopped`` (why it ended),
+    ``delivered`` and ``primitives``. The record reads the ground truth (``in_box``); the
+    strategy does not (but for the random-blind "person").
+    """
+    u = env.unwrapped
+    arm = Arm(env)
+    counts: dict[int, int] = {}
+    remaining = len(u.in_box())
+    current = 0
+    attempts = 0
+    stopped = "strategy_done"
+    while True:
+        if attempts >= max_attempts:
+            stopped = "attempt_bound"
+            break
+        if arm.steps >= max_primitives:
+            stopped = "primitive_bound"
+            break
+        approach = strategy.next_approach(arm)
+        if approach is None:
+            break
+        outcome = attempt(arm, approach)
+        strategy.feedback(approach, outcome)
+        if approach.always_counts or outcome.touched or outcome.lifted:
+            attempts += 1
+            current += 1
+        now = len(u.in_box())
+        if now < remaining:
+            counts[remaining] = current  # levels skipped at once (two objects out) get none
+            remaining, current = now, 0
+    return {
+        "attempts_by_remaining": {str(k): v for k, v in sorted(counts.items(), reverse=True)},
+        "attempts": attempts,
+        "emptied": not u.in_box(),
+        "left_in_box": len(u.in_box()),
+        "delivered": len(u.in_tray()),
+        "stopped": stopped,
+        "primitives": arm.steps,
+    }
