@@ -92,6 +92,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         seed=args.seed,
         bindings=_parse_set(args.set),
         video=args.video,
+        record=args.record,
+        faults=args.faults,
     )
     if args.json:
         print(trace.to_json())
@@ -116,7 +118,28 @@ def _cmd_run(args: argparse.Namespace) -> int:
         )
         if args.video:
             print(f"video written to {args.video}")
+        if args.record:
+            print(f"timeline recorded to {args.record}")
     return EXIT_OK if trace.outcome == "success" else EXIT_FAILURE
+
+
+def _cmd_draw(args: argparse.Namespace) -> int:
+    from mp_gym.draw import draw
+
+    text = draw(args.file, args.out, trace=args.trace, defaults=not args.no_defaults)
+    if args.out is None:
+        sys.stdout.write(text)
+    else:
+        print(f"wrote {args.out}")
+    return EXIT_OK
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from mp_gym.recording import plot_recording
+
+    out = plot_recording(args.file, args.out, states=args.state or None)
+    print(f"wrote {out}")
+    return EXIT_OK
 
 
 def _cmd_experiment(args: argparse.Namespace) -> int:
@@ -139,6 +162,12 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         f"{summary['workers']} workers)"
     )
     return EXIT_OK
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from mp_gym.bench import run_from_args
+
+    return run_from_args(args)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -169,8 +198,53 @@ def build_parser() -> argparse.ArgumentParser:
         help="bind a run-time parameter (repeatable)",
     )
     run.add_argument("--json", action="store_true", help="print the trace as JSON")
-    run.add_argument("--video", metavar="OUT.mp4", help="write an offscreen video")
+    run.add_argument(
+        "--video", metavar="OUT.mp4", help="write an offscreen video (state and event overlaid)"
+    )
+    run.add_argument(
+        "--record",
+        metavar="OUT.npz",
+        help="record the sensor timeline (wrench, tactile, fingers, tcp, state, phase)",
+    )
+    run.add_argument(
+        "--faults",
+        metavar="LEVEL",
+        choices=("none", "easy", "medium", "hard", "diverge"),
+        help="inject faults (mp_gym.faults): none, easy, medium, hard or diverge",
+    )
     run.set_defaults(func=_cmd_run)
+
+    draw = sub.add_parser("draw", help="draw an ASM as a graph (SVG/PNG via Graphviz, or Mermaid)")
+    draw.add_argument("file", metavar="FILE")
+    draw.add_argument(
+        "--trace", metavar="TRACE.json", help="highlight the path of a `run --json` trace"
+    )
+    draw.add_argument(
+        "-o",
+        "--out",
+        metavar="OUT",
+        help="OUT.svg, .png, .pdf (Graphviz dot), .dot, .md or .mmd (Mermaid); "
+        "default: Mermaid Markdown on stdout",
+    )
+    draw.add_argument(
+        "--no-defaults",
+        action="store_true",
+        help="leave out the translator's default timeout / hardware_failure edges",
+    )
+    draw.set_defaults(func=_cmd_draw)
+
+    plot = sub.add_parser("plot", help="plot a timeline recorded with `run --record`")
+    plot.add_argument("file", metavar="FILE.npz")
+    plot.add_argument(
+        "-o", "--out", metavar="OUT.png", required=True, help="the figure (png, svg, pdf)"
+    )
+    plot.add_argument(
+        "--state",
+        action="append",
+        metavar="NAME",
+        help="only the time of this state (repeatable)",
+    )
+    plot.set_defaults(func=_cmd_plot)
 
     exp = sub.add_parser("experiment", help="run one of the paper's experiments (Sec. 5)")
     exp.add_argument("name", metavar="NAME", help="grasp-robustness, box-empty or cross-embodiment")
@@ -186,6 +260,12 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("--address", metavar="ADDR", help="Ray cluster address (--backend ray)")
     exp.add_argument("--quiet", action="store_true", help="no progress bar")
     exp.set_defaults(func=_cmd_experiment)
+
+    bench = sub.add_parser("bench", help="physics steps/s of env.step against raw mj_step")
+    from mp_gym.bench import add_arguments as add_bench_arguments
+
+    add_bench_arguments(bench)
+    bench.set_defaults(func=_cmd_bench)
 
     listing = sub.add_parser("list", help="primitives, events, embodiments, env IDs, ASMs")
     listing.set_defaults(func=_cmd_list)

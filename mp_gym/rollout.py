@@ -140,12 +140,19 @@ def run_asm(
     video: str | os.PathLike | None = None,
     on_tick: Callable | None = None,
     factory_options: Mapping | None = None,
+    record: str | os.PathLike | object | None = None,
+    faults=None,
 ) -> Trace:
     """Translate ``source`` for ``embodiment`` and execute it in physics.
 
     Invalid input (parse, validation, binding, translation errors) returns a trace with
     ``outcome == "error"`` and nothing simulated; otherwise the outcome is ``success`` or
     ``failure`` as the terminal state reached says.
+
+    ``video``: write an MP4 with the state and event overlaid (:mod:`mp_gym.video`). ``record``:
+    a path (``.npz``) or a :class:`mp_gym.recording.Recorder` to record the sensor timeline into.
+    ``faults``: a level (``"easy"``, ``"medium"``, ``"hard"``, ...) or faults of
+    :mod:`mp_gym.faults` to inject, drawn from the run's seeded generator.
     """
     from mp_gym import embodiments
 
@@ -160,6 +167,10 @@ def run_asm(
 
             if scene not in SCENES:
                 raise UnknownNameError(choices(scene, list(SCENES), "scene"))
+        if faults is not None:
+            from mp_gym.faults import FaultInjector, spawn_rng
+
+            injector = FaultInjector(faults)  # an unknown level is an error before compiling
     except MpGymError as exc:
         return _error_trace(name, embodiment, _error_kind(exc), exc)
     rng = np.random.default_rng(seed) if seed is not None else None
@@ -177,18 +188,34 @@ def run_asm(
             factory_options=factory_options,
         )
     fsm = translate(asm, session.factory(), bindings)
-    recorder = None
+    trace = Trace(fsm.asm, fsm.embodiment)
+    recorder = timeline = None
     if video is not None:
         from mp_gym.video import VideoRecorder
 
-        recorder = VideoRecorder(session.model, session.data, video)
-    ticker = _chain(on_tick, recorder.on_tick if recorder else None)
+        recorder = VideoRecorder(session.model, session.data, video, trace=trace)
+    if record is not None:
+        from mp_gym.recording import Recorder
+
+        timeline = record if isinstance(record, Recorder) else Recorder()
+        timeline.meta.update(asm=asm.name, embodiment=embodiment)
+    ticker = _chain(
+        on_tick,
+        recorder.on_tick if recorder is not None else None,
+        timeline.on_tick if timeline is not None else None,
+    )
+    if faults is not None:
+        injector.install(session.robot, session.plant, spawn_rng(session.robot.rng))
     wall = time.perf_counter()
     try:
-        trace = run_fsm(fsm, session.plant, budget=budget or Budget(), on_tick=ticker)
+        trace = run_fsm(fsm, session.plant, budget=budget or Budget(), trace=trace, on_tick=ticker)
     finally:
         if recorder is not None:
             recorder.close()
+        if faults is not None:
+            injector.uninstall()
+    if timeline is not None and timeline is not record:
+        timeline.save(record)
     trace.error = None
     trace.wall_time = round(time.perf_counter() - wall, 4)
     return trace

@@ -293,8 +293,12 @@ class PrimitiveEnv(gym.Env):
         mujoco.mj_getState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
         episode = {k: getattr(self, k) for k in self._episode_state}
         episode["plant_clock"] = (self.plant.time, self.plant.physics_steps)
-        return {"kwargs": self._task_kwargs(), "physics": state, "rng": self._np_random,
-                "episode": episode}
+        return {
+            "kwargs": self._task_kwargs(),
+            "physics": state,
+            "rng": self._np_random,
+            "episode": episode,
+        }
 
     def __setstate__(self, saved):
         import mujoco
