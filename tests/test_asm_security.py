@@ -1,12 +1,9 @@
 """Files from strangers: nothing read, nothing fetched, nothing expanded, never a hang."""
 
-import contextlib
 import gzip
-import signal
-import socket
-import threading
 
 import pytest
+from safety import no_hang
 
 from mp_gym import ASMError, load_asm
 from mp_gym.asm.parser import MAX_BYTES
@@ -15,47 +12,6 @@ VALID_BODY = (
     '<state name="a" type="grasp"/><state name="ok" type="success"/>'
     '<transition origin="a" destination="ok"><success/></transition>'
 )
-
-
-@contextlib.contextmanager
-def no_hang(seconds=10):
-    """Fail (instead of hanging CI) if parsing does not return; not a speed assertion."""
-
-    def alarm(*_):
-        raise TimeoutError("parser hung")
-
-    previous = signal.signal(signal.SIGALRM, alarm)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
-
-
-@pytest.fixture
-def listener():
-    """A loopback server that records whether anything connected to it."""
-    server = socket.socket()
-    server.bind(("127.0.0.1", 0))
-    server.listen()
-    server.settimeout(0.2)
-    hits = []
-
-    def accept():
-        with contextlib.suppress(OSError):
-            while True:
-                try:
-                    conn, _ = server.accept()
-                except TimeoutError:
-                    continue
-                hits.append(conn)
-                conn.close()
-
-    thread = threading.Thread(target=accept, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{server.getsockname()[1]}", hits
-    server.close()
 
 
 def refused(text: str | bytes, reason: str):

@@ -16,8 +16,6 @@ import gzip
 import io
 import lzma
 import os
-import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -25,6 +23,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from safety import no_hang
 
 from mp_gym import ASMError, load_asm
 from mp_gym.asm.parser import MAX_ATTRIBUTES, MAX_BYTES, MAX_DEPTH
@@ -38,49 +37,6 @@ BODY = (
 
 def valid(extra_attributes: str = "", body: str = BODY) -> str:
     return f'<statemachine name="t" {extra_attributes}>{body}</statemachine>'
-
-
-@contextlib.contextmanager
-def no_hang(seconds: int = 20):
-    """Fail instead of hanging; not a speed assertion."""
-
-    def alarm(*_):
-        raise TimeoutError("the ASM reader hung")
-
-    previous = signal.signal(signal.SIGALRM, alarm)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
-
-
-@pytest.fixture
-def listener():
-    """A loopback TCP server that records every connection made to it."""
-    server = socket.socket()
-    server.bind(("127.0.0.1", 0))
-    server.listen()
-    server.settimeout(0.1)
-    hits: list = []
-    stop = threading.Event()
-
-    def accept():
-        while not stop.is_set():
-            try:
-                conn, _ = server.accept()
-            except (TimeoutError, OSError):
-                continue
-            hits.append(conn.recv(200))
-            conn.close()
-
-    thread = threading.Thread(target=accept, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{server.getsockname()[1]}", hits
-    stop.set()
-    thread.join(2)
-    server.close()
 
 
 class Tripwire:
@@ -298,8 +254,9 @@ def test_a_utf8_declaration_still_reads():
 
 #: Runs every attack in a fresh interpreter and reports its memory (kB) and Python heap peak.
 _MEMORY_PROBE = r"""
-import importlib.util, sys, tracemalloc
+import importlib.util, os, sys, tracemalloc
 from mp_gym import ASMError, load_asm
+sys.path.insert(0, os.path.dirname(sys.argv[1]))  # the tests' own helpers
 spec = importlib.util.spec_from_file_location("attacks", sys.argv[1])
 module = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(module)
