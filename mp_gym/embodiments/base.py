@@ -138,7 +138,8 @@ def obstacles_of(state: BoundState) -> tuple[Obstacle, ...]:
 # -- builders shared by the tables: abstract parameters -> controller arguments ------------------
 
 
-def _motion_kwargs(state: BoundState) -> dict:
+def motion_kwargs(state: BoundState) -> dict:
+    """Keyword arguments every motion controller takes, from a state's abstract parameters."""
     p = state.params
     approach = p.get("approach")
     if approach is None and state.target_object is not None:
@@ -165,7 +166,7 @@ def build_transport(robot, state: BoundState, kind: str, push_shape: Preshape | 
         hand_shape=push_shape if pushing else p.get("hand_shape"),
         hand_first=pushing,
         kind=kind,
-        **_motion_kwargs(state),
+        **motion_kwargs(state),
     )
 
 
@@ -173,7 +174,7 @@ def build_place(robot, state: BoundState):
     from mp_gym.controllers.motion import Place
 
     p = state.params
-    return Place(robot, p["path"], p["movement"], **_motion_kwargs(state))
+    return Place(robot, p["path"], p["movement"], **motion_kwargs(state))
 
 
 def build_release(robot, state: BoundState):

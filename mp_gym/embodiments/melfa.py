@@ -13,10 +13,10 @@ from mp_gym.controllers.motion import Place
 from mp_gym.controllers.parallel_grasp import ParallelGrasp
 from mp_gym.embodiments.base import (
     BaseFactory,
-    _motion_kwargs,
     build_release,
     build_transport,
     grasp_kwargs,
+    motion_kwargs,
 )
 from mp_gym.robot.spec import FingerSpec, RobotSpec
 from mp_gym.vocabulary import Movement, Preshape, Primitive
@@ -112,7 +112,7 @@ class ProprioPlace(Place):
 
 def build_proprio_place(robot, state):
     p = state.params
-    return ProprioPlace(robot, p["path"], p["movement"], **_motion_kwargs(state))
+    return ProprioPlace(robot, p["path"], p["movement"], **motion_kwargs(state))
 
 
 # -- the factory: Table 5 of the paper ------------------------------------------------------------

@@ -137,7 +137,13 @@ class BoxEmptyEnv(PrimitiveEnv):
         return not self.in_box()
 
     def _task_info(self) -> dict[str, Any]:
-        return {"in_box": len(self.in_box()), "delivered": len(self._delivered)}
+        left = len(self.in_box())
+        return {
+            "in_box": left,
+            "removed": len(self.object_kinds) - left,
+            "delivered": len(self._delivered),
+            "is_success": left == 0,
+        }
 
     def _task_kwargs(self) -> dict:
         return {**super()._task_kwargs(), **self._task}
