@@ -166,37 +166,20 @@ def normalize(venv, algo: str, training: bool = True):
 
 
 #: Hyperparameters per algorithm (sized for episodes of a few primitives and ~10-20 steps/s).
+_PPO = dict(
+    n_steps=128,
+    batch_size=64,
+    n_epochs=10,
+    learning_rate=3e-4,
+    gamma=0.95,
+    gae_lambda=0.95,
+    ent_coef=0.01,
+)
 HYPERS = {
-    "ppo": dict(
-        n_steps=128,
-        batch_size=64,
-        n_epochs=10,
-        learning_rate=3e-4,
-        gamma=0.95,
-        gae_lambda=0.95,
-        ent_coef=0.01,
-        policy_kwargs=dict(net_arch=[128, 128], log_std_init=-2.0),
-    ),
-    "hybrid_ppo": dict(
-        n_steps=128,
-        batch_size=64,
-        n_epochs=10,
-        learning_rate=3e-4,
-        gamma=0.95,
-        gae_lambda=0.95,
-        ent_coef=0.01,
-        policy_kwargs=dict(net_arch=[128, 128], log_std_init=-2.0),
-    ),
-    "maskable_ppo": dict(
-        n_steps=128,
-        batch_size=64,
-        n_epochs=10,
-        learning_rate=3e-4,
-        gamma=0.95,
-        gae_lambda=0.95,
-        ent_coef=0.01,
-        policy_kwargs=dict(net_arch=[128, 128]),
-    ),
+    "ppo": {**_PPO, "policy_kwargs": dict(net_arch=[128, 128], log_std_init=-2.0)},
+    "hybrid_ppo": {**_PPO, "policy_kwargs": dict(net_arch=[128, 128], log_std_init=-2.0)},
+    # the masked policy has a categorical head only: no log_std
+    "maskable_ppo": {**_PPO, "policy_kwargs": dict(net_arch=[128, 128])},
     "sac": dict(
         learning_starts=500,
         buffer_size=100_000,
