@@ -12,7 +12,7 @@ fault                  what it does                                what the ASM 
 :class:`SensorNoise`   extra Gaussian noise on the wrist wrench,   spurious contact stops, late or
                        the tactile pads and the finger forces      early grasp events
 :class:`SensorDropout` a channel reads zero for ``ticks`` ticks    ``grasp_lost`` (the detector
-                       (each tick it drops with ``probability``)   debounces 3 ticks), missed stops
+                       (each tick it drops with ``probability``)   debounces 30 ms), missed stops
 :class:`StuckSensor`   a channel repeats one reading for ``ticks`` stale forces: late stops,
                        ticks                                       ``grasp_lost`` / ``timeout``
 :class:`LockedJoint`   an arm joint's brake engages (a friction    the motion stalls: a

@@ -26,6 +26,7 @@ from mp_gym.errors import (
     choices,
 )
 from mp_gym.execution import Budget, Trace, run_fsm
+from mp_gym.robot.spec import CONTROL_PERIOD
 from mp_gym.translation import translate
 
 
@@ -55,7 +56,7 @@ def make_session(
     box: bool = False,
     tray: bool = False,
     seed: int | None = 0,
-    control_period: float = 0.01,
+    control_period: float = CONTROL_PERIOD,
     noise=None,
     factory_options: Mapping | None = None,
 ) -> Session:

@@ -165,7 +165,9 @@ def test_mujocos_silent_auto_reset_is_not_mistaken_for_success():
     trace = run_fsm(fsm, session.plant)
     step = trace.steps[0]
     assert trace.outcome == "failure" and step.event == "hardware_failure"
-    assert step.detail.startswith("BADQVEL") and step.physics_steps == 10
+    # found after the second tick, the one that diverged
+    ticks = 2 * session.robot.physics_steps_per_tick
+    assert step.detail.startswith("BADQVEL") and step.physics_steps == ticks
     # MuJoCo did reset the data to the model's defaults, silently
     np.testing.assert_allclose(session.data.qpos, session.model.qpos0)
     injector.uninstall()

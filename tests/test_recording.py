@@ -116,7 +116,8 @@ def test_recording_leaves_the_run_unchanged():
     plain = run_asm(SHORT, "tombatossals", seed=3)
     recorder = Recorder()
     recorded = run_asm(SHORT, "tombatossals", seed=3, record=recorder)
-    assert len(recorder) == round(sum(s.sim_time for s in recorded.steps) / 0.01)
+    period = recorder.meta["control_period"]
+    assert len(recorder) == round(sum(s.sim_time for s in recorded.steps) / period)
     assert [(s.state, s.event, s.sim_time, s.physics_steps) for s in plain.steps] == [
         (s.state, s.event, s.sim_time, s.physics_steps) for s in recorded.steps
     ]

@@ -15,7 +15,7 @@ from mp_gym.embodiments.tombatossals import SPEC
 from mp_gym.errors import MpGymError, ParameterError, UnknownNameError
 from mp_gym.paths import asset_path
 from mp_gym.robot.robot import CapabilityError, Robot, SensorNoise, orientation_error
-from mp_gym.robot.spec import FingerSpec, RobotSpec
+from mp_gym.robot.spec import CONTROL_PERIOD, FingerSpec, RobotSpec
 
 DOWN = np.diag([-1.0, 1.0, -1.0])
 QUIET = SensorNoise(0.0, 0.0, 0.0, 0.0)
@@ -46,8 +46,8 @@ def test_robot_exposes_spec_and_capabilities():
     m, d, robot = build()
     assert robot.spec is SPEC and robot.model is m and robot.data is d
     assert {"wrist_ft", "tactile", "depth_camera"} <= robot.capabilities
-    assert robot.control_period == pytest.approx(0.01)
-    assert robot.physics_steps_per_tick == 5
+    assert robot.control_period == pytest.approx(CONTROL_PERIOD)
+    assert robot.physics_steps_per_tick == round(CONTROL_PERIOD / 0.002)
 
 
 def test_control_period_is_a_whole_number_of_physics_steps():
@@ -61,9 +61,9 @@ def test_control_period_is_a_whole_number_of_physics_steps():
 def test_step_advances_one_control_period_or_n_steps():
     _, d, robot = build()
     robot.step()
-    assert d.time == pytest.approx(0.01)
+    assert d.time == pytest.approx(CONTROL_PERIOD)
     robot.step(3)
-    assert d.time == pytest.approx(0.016)
+    assert d.time == pytest.approx(CONTROL_PERIOD + 0.006)
 
 
 def test_reset_restores_controller_state_without_touching_physics():
@@ -105,9 +105,11 @@ def test_twist_speed_is_bounded():
     _, _, robot = build()
     robot.arm.set_twist(np.array([0.0, 5.0, 0.0, 0.0, 0.0, 0.0]))
     p0, _ = robot.arm.tcp_pose()
-    run(robot, 20)
+    ticks = robot.ticks(0.2)
+    run(robot, ticks)
     p1, _ = robot.arm.tcp_pose()
-    assert np.linalg.norm(p1 - p0) / 0.2 <= robot.arm.max_linear_speed * 1.05
+    elapsed = ticks * robot.control_period
+    assert np.linalg.norm(p1 - p0) / elapsed <= robot.arm.max_linear_speed * 1.05
 
 
 def test_twist_arguments_are_validated():

@@ -165,6 +165,8 @@ class ArmEffortWatch:
     def __init__(self, robot) -> None:
         self.robot = robot
         self._tare = robot.arm.joint_efforts()
+        self._delta = np.zeros_like(self._tare)
+        self._force = np.zeros(3)
 
     def reset(self) -> None:
         self._tare[:] = self.robot.arm.joint_efforts()
@@ -172,10 +174,9 @@ class ArmEffortWatch:
     def force(self) -> np.ndarray:
         """External force (3,) on the hand, world axes (N)."""
         arm = self.robot.arm
-        wrench = np.linalg.lstsq(
-            arm.tcp_jacobian().T, arm.joint_efforts() - self._tare, rcond=None
-        )[0]
-        return -wrench[:3]  # the servos push against the load
+        np.subtract(arm.joint_efforts(), self._tare, out=self._delta)
+        np.negative(arm.wrench_from_efforts(self._delta)[:3], out=self._force)
+        return self._force  # the servos push against the load: the negated solution
 
 
 class BlockWatch:
@@ -185,9 +186,9 @@ class BlockWatch:
     encoders through the forward kinematics.
     """
 
-    def __init__(self, robot, *, ticks: int = 6, ratio: float = 0.25) -> None:
+    def __init__(self, robot, *, duration: float = 0.06, ratio: float = 0.25) -> None:
         self.robot = robot
-        self.ticks = ticks
+        self.ticks = robot.ticks(duration)
         self.ratio = ratio
         self._last = np.zeros(3)
         self._moved = np.zeros(3)
@@ -199,7 +200,7 @@ class BlockWatch:
 
     def blocked(self, commanded_speed: float) -> bool:
         """True once the tcp has moved less than ``ratio`` of the commanded distance for
-        ``ticks`` control periods in a row."""
+        ``duration`` seconds of control periods in a row."""
         pos = self.robot.arm.tcp_position()
         delta = np.subtract(pos, self._last, out=self._moved)
         moved = math.sqrt(delta.dot(delta))

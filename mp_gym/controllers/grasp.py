@@ -19,7 +19,8 @@ class GraspDetector:
 
     Stable: at least one finger on each side of the opposition in contact with at least
     ``min_force`` N, and the hand not closed on itself (aperture above ``min_aperture``).
-    ``grasp_lost`` is the debounced negation, so one noisy tick does not end a transport.
+    ``grasp_lost`` is the debounced negation (no stable reading for ``debounce_time`` seconds),
+    so one noisy tick does not end a transport.
     """
 
     def __init__(
@@ -29,13 +30,13 @@ class GraspDetector:
         *,
         min_force: float = 0.3,
         min_aperture: float = 0.004,
-        debounce: int = 3,
+        debounce_time: float = 0.03,
     ) -> None:
         self.robot = robot
         self.sides = tuple(tuple(side) for side in sides)
         self.min_force = min_force
         self.min_aperture = min_aperture
-        self.debounce = debounce
+        self.debounce_ticks = robot.ticks(debounce_time)
         self._misses = 0
         self._tick_time = -1.0
         self._stable = False
@@ -55,7 +56,7 @@ class GraspDetector:
 
     def lost(self) -> bool:
         self.stable()
-        return self._misses >= self.debounce
+        return self._misses >= self.debounce_ticks
 
 
 class _GraspBase(Controller):
@@ -154,7 +155,7 @@ class RobustGrasp(_GraspBase):
         opposition at once, with no net torque: the support (the table), the object lies between
         the fingers or beside the hand; close. A grasping (inner) pad: the object is between the
         fingers; close. The fingertips of one side only, still alone after pressing on for
-        ``probe_ticks``: a fingertip stands on the object's top; *re-centre*: back off and move
+        ``probe_time``: a fingertip stands on the object's top; *re-centre*: back off and move
         the tool centre point ``recentre_gain`` of the way to that contact's tactile centroid
         (the object's centre lies within its radius of the contact, on either side: halving the
         distance converges where a full step would land the opposite finger on it), then go on;
@@ -202,7 +203,7 @@ class RobustGrasp(_GraspBase):
         backoff: float = 0.015,
         heft: float = 0.02,
         fast_speed: float = 0.10,
-        probe_ticks: int = 6,
+        probe_time: float = 0.06,
         time_budget: float = 24.0,
         retry_time: float = 5.0,
         support_preload: float = 3.0,
@@ -223,7 +224,8 @@ class RobustGrasp(_GraspBase):
         self.backoff = backoff
         self.heft = heft
         self.fast_speed = fast_speed
-        self.probe_ticks = probe_ticks
+        self.probe_ticks = robot.ticks(probe_time)
+        self._settle_ticks = robot.ticks(0.02)  # let the closing start before asking if it ended
         self.time_budget = time_budget
         self.retry_time = retry_time
         self.retries = 0
@@ -337,12 +339,12 @@ class RobustGrasp(_GraspBase):
                 self._hand_twist(0.0, 0.0, 0.02)
             else:
                 self.robot.arm.stop()
-            if hand.is_settled() and self._phase_ticks > 2:
+            if hand.is_settled() and self._phase_ticks > self._settle_ticks:
                 self.robot.arm.stop()
                 self._check_fingers()
             return
         if self.phase == "force_adaptation":
-            if hand.is_settled() and self._phase_ticks > 2:
+            if hand.is_settled() and self._phase_ticks > self._settle_ticks:
                 pos, rot = self.robot.arm.tcp_pose()
                 self._goal_pos = pos - self.heft * rot[:, 2]
                 self._goal_rot = rot.copy()

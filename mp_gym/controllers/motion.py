@@ -80,7 +80,7 @@ class Transport(Controller):
         self.tolerance = tolerance
         self.accel = accel
         self.force = ForceWatch(robot)
-        self.block = BlockWatch(robot, ticks=int(0.5 / robot.control_period) + 1)
+        self.block = BlockWatch(robot, duration=0.51)
         self._index = 0
         self._rot = None
         self._speed = 0.0

@@ -22,6 +22,7 @@ from mp_gym.asm.model import ASM, State, Transition
 from mp_gym.envs.spaces import action_state, decode_action, primitive_action_space
 from mp_gym.errors import MpGymError, UnknownNameError, choices
 from mp_gym.execution import Budget, run_fsm
+from mp_gym.robot.spec import CONTROL_PERIOD
 from mp_gym.translation import translate
 from mp_gym.vocabulary import Event, Primitive
 
@@ -63,7 +64,7 @@ class PrimitiveEnv(gym.Env):
         *,
         observation_mode: str = "state",
         render_mode: str | None = None,
-        control_period: float = 0.01,
+        control_period: float = CONTROL_PERIOD,
         grasp_controller: str = "robust",
         primitive_cost: float = 0.01,
         width: int = 480,

@@ -131,6 +131,8 @@ class Arm:
         if not isinstance(self._dadr, slice) or not isinstance(self._qadr, slice):
             raise ParameterError(f"{spec.name}: arm joints must have consecutive dofs, base first")
         self._jjt = np.zeros((6, 6))
+        self._jjt_w, self._b_w, self._w = np.zeros((6, 6)), np.zeros(6), np.zeros(6)
+        self._tiny_eye = np.eye(6) * 1e-12
         self._damp_eye = np.eye(6) * self._lambda2
         self._buf = np.zeros(self.n)
         self._b = np.zeros(6)
@@ -187,6 +189,19 @@ class Arm:
         jacp, jacr = np.zeros((3, self.model.nv)), np.zeros((3, self.model.nv))
         mujoco.mj_jacSite(self.model, self.data, jacp, jacr, self._site)
         return np.vstack((jacp[:, self._dadr], jacr[:, self._dadr]))
+
+    def wrench_from_efforts(self, efforts: np.ndarray) -> np.ndarray:
+        """The tcp wrench (6,: force, torque; world axes) whose joint torques J^T w best match
+        ``efforts`` (n,), by least squares: (J J^T) w = J efforts, solved in place by
+        Cholesky (a numerically negligible damping keeps it defined at a singularity)."""
+        mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self._site)
+        jac = self._jac
+        np.dot(jac, jac.T, out=self._jjt_w)
+        self._jjt_w += self._tiny_eye
+        mujoco.mju_cholFactor(self._jjt_w, 0.0)
+        np.dot(jac, efforts, out=self._b_w)
+        mujoco.mju_cholSolve(self._w, self._jjt_w, self._b_w)
+        return self._w
 
     def joint_limit_margin(self) -> float:
         """Smallest distance (rad) of any arm joint from either end of its range."""

@@ -47,7 +47,7 @@ class Hand:
         grip_force: default grip force (N) per finger after contact.
         max_lead: largest lead of a closing target over its measured joint (actuator units).
         settle_velocity: actuator speed below which a finger counts as still.
-        settle_ticks: consecutive still ticks before the hand is settled.
+        settle_time: seconds the fingers must stay still before the hand is settled.
     """
 
     def __init__(
@@ -62,7 +62,7 @@ class Hand:
         grip_force: float = 10.0,
         max_lead: float = 0.3,
         settle_velocity: float = 0.05,
-        settle_ticks: int = 5,
+        settle_time: float = 0.05,
     ) -> None:
         if spec.hand_kind not in ("three_finger", "parallel_jaw"):
             raise ParameterError(
@@ -80,7 +80,8 @@ class Hand:
         self.grip_force = float(grip_force)
         self._max_lead = float(max_lead)
         self._settle_velocity = float(settle_velocity)
-        self._settle_ticks = int(settle_ticks)
+        # compared with a sum of control periods: the margin absorbs its rounding
+        self._settle_time = float(settle_time) - 1e-9
         act = mujoco.mjtObj.mjOBJ_ACTUATOR
 
         # hand actuators: finger actuators first (in finger order, shared ones once), then the
@@ -191,7 +192,7 @@ class Hand:
         self._closing = False
         self._saturate = False
         self._ramping = False
-        self._still = 0
+        self._still = 0.0
         sensor = mujoco.mjtObj.mjOBJ_SENSOR
         self._pad_site_ids = [
             np.array(
@@ -297,7 +298,7 @@ class Hand:
         self._closing = False
         self._saturate = False
         self._ramping = False
-        self._still = 0
+        self._still = 0.0
         self.data.ctrl[self._acts] = self._t
 
     @property
@@ -348,7 +349,7 @@ class Hand:
         self._frozen[:] = [False] * self._nfa
         self._saturate = False
         self._ramping = True
-        self._still = 0
+        self._still = 0.0
 
     def close(self, force: float | None = None) -> None:
         """Close the fingers until each stops on contact, then grip with ``force`` (N per finger).
@@ -366,7 +367,7 @@ class Hand:
             self._frozen[:] = [False] * self._nfa
         self._closing = True
         self._ramping = True
-        self._still = 0
+        self._still = 0.0
         length = self.data.actuator_length[self._facts].tolist()
         for k in range(self._nfa):
             self._r[k] = self.closing_speed
@@ -442,9 +443,9 @@ class Hand:
         v = self._vel_v if self._vel_v is not None else d.actuator_velocity[self._acts]
         # all within (-tol, tol), as max < tol and min > -tol (NaN fails both ways)
         if all(-tol < x < tol for x in v.tolist()):
-            self._still += 1
+            self._still += dt
         else:
-            self._still = 0
+            self._still = 0.0
 
     # -- readings ---------------------------------------------------------------------------------
 
@@ -454,7 +455,7 @@ class Hand:
         A closing finger counts once it is frozen on contact, stalled at its lead bound or at the
         closed end; an opening or preshaping one once its target has arrived.
         """
-        if self._still < self._settle_ticks:
+        if self._still < self._settle_time:
             return False
         t, g = self._t, self._g
         if self._closing:

@@ -7,6 +7,8 @@ targets advance by one control period, then ``mujoco.mj_step`` runs that period'
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -14,7 +16,7 @@ from mp_gym.errors import ParameterError
 from mp_gym.robot.arm import Arm, orientation_error
 from mp_gym.robot.hand import Hand
 from mp_gym.robot.sensors import CapabilityError, SensorNoise, Sensors
-from mp_gym.robot.spec import RobotSpec
+from mp_gym.robot.spec import CONTROL_PERIOD, RobotSpec
 
 __all__ = [
     "Arm",
@@ -50,7 +52,7 @@ class Robot:
         data: mujoco.MjData,
         spec: RobotSpec,
         *,
-        control_period: float = 0.01,
+        control_period: float = CONTROL_PERIOD,
         noise: SensorNoise = SensorNoise(),  # noqa: B008 (frozen, immutable)
         rng: np.random.Generator | None = None,
     ) -> None:
@@ -67,6 +69,11 @@ class Robot:
         self.arm = Arm(model, data, spec)
         self.hand = Hand(model, data, spec)
         self.sensors = Sensors(model, data, spec, noise=noise, rng=self.rng)
+
+    def ticks(self, seconds: float) -> int:
+        """Control ticks (at least 1) that last ``seconds``: durations are declared in seconds
+        so that a controller behaves the same at any control period."""
+        return max(1, math.ceil(seconds / self.control_period - 1e-6))
 
     @property
     def physics_steps_per_tick(self) -> int:

@@ -7,6 +7,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+#: Seconds per control tick: the Cartesian controllers run at this period over the joint servos,
+#: which MuJoCo runs at every physics step. The one default for robots, sessions and envs.
+CONTROL_PERIOD = 0.02
+
 
 @dataclass(frozen=True)
 class FingerSpec:
