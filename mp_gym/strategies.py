@@ -147,7 +147,7 @@ def box_segments(
     floor_margin: float = 0.006,
     height: float = 0.40,
     cell: float = 0.01,
-    max_step: float = 0.008,
+    max_step: float = 0.006,
     min_points: int = 12,
 ) -> list[Segment]:
     """Objects in the box from a world-frame depth cloud.

@@ -9,18 +9,26 @@ from mp_gym.strategies import Arm, box_segments
 
 
 def test_vision_segments_find_the_five_objects():
+    """What the vision strategy needs of its segments: nearly every object has one centred on
+    it (within 3 cm), and nearly every segment lies on an object (an object split in two still
+    gets grasped; a segment between two merged objects or on a wall wastes an attempt)."""
     from mp_gym.perception import point_cloud
 
-    counts = []
-    for seed in (0, 1):
+    found = segments = on_object = 0
+    for seed in (0, 1, 2):
         env = gym.make("BoxEmpty-Tombatossals-v0", object_seed=seed)
         env.reset(seed=seed)
         arm = Arm(env)
         arm.view()
         u = env.unwrapped
-        counts.append(len(box_segments(point_cloud(u.robot), u.world.box)))
+        truth = [u.world.object_pose(u.data, n)[0][:2] for n in u._object_names()]
+        centres = [s.centroid[:2] for s in box_segments(point_cloud(u.robot), u.world.box)]
         env.close()
-    assert all(abs(c - 5) <= 1 for c in counts), counts
+        found += sum(any(np.linalg.norm(c - p) < 0.03 for c in centres) for p in truth)
+        on_object += sum(any(np.linalg.norm(c - p) < 0.05 for p in truth) for c in centres)
+        segments += len(centres)
+    assert found >= 14, f"{found} of 15 objects have a segment on them"
+    assert on_object >= 0.9 * segments, f"{on_object} of {segments} segments on an object"
 
 
 def test_short_run_returns_the_schema():
