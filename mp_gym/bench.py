@@ -7,9 +7,11 @@ For every registered env, in its own process (so that its peak RSS is its own):
 - ``env``: physics steps per second inside ``env.step`` (the sum of ``info["physics_steps"]``
   over the wall time of the step calls: translation, controller ticks, conditions, observations
   and physics together);
-- ``raw``: while the sequence runs, the plant snapshots the full physics state (``mj_getState``,
-  controls included) every few control ticks; after each step, raw ``mj_step`` of the same model
-  is timed from each snapshot for the ticks up to the next one, controls held;
+- ``raw``: while the sequence runs, the plant records the full physics state (``mj_getState``)
+  every few control ticks and the actuator controls of every tick; after each step, raw
+  ``mj_step`` of the same model replays the same physics from each snapshot, the recorded
+  controls set tick by tick, and only the ``mj_step`` calls are timed (``replay_exact``: the
+  replay reproduced the env's states bitwise, so both sides did the same physics work);
 - their ratio per repeat (env and raw measured back to back in one process), and its median.
 
 Timings on a shared machine are noisy: the figures are medians over repeats.
@@ -47,6 +49,7 @@ ENV_KEYS = (
     "reset_s",
     "peak_rss_mb",
     "deterministic",
+    "replay_exact",
 )
 
 
@@ -92,12 +95,16 @@ def scripted_actions(env, info: dict) -> list[dict]:
 
 
 class _RawReplay:
-    """A plant ``on_step`` hook that snapshots the full physics state (``mj_getState``, controls
-    included) every ``every`` control ticks; :meth:`replay` then times raw ``mj_step`` of the same
-    model from each snapshot for the ticks up to the next one, on a data of its own.
+    """A plant ``on_step`` hook that records the physics the env ran, so that raw ``mj_step``
+    can run exactly the same physics: the full state (``mj_getState``) every ``every`` control
+    ticks and the actuator controls of every tick. :meth:`replay` then steps a data of its own
+    from each snapshot through the recorded controls, one control period per tick, timing only
+    the ``mj_step`` calls: the same states, contacts and solver work as inside ``env.step``,
+    without the controllers. ``exact`` says whether each replay landed bitwise on the env's
+    next snapshot (it does when nothing but ``ctrl`` drives the physics).
 
-    The hook costs one Python call per tick and one ``mj_getState`` per ``every`` ticks (well
-    under 1 % of a tick), a bias against the env side.
+    The hook costs one Python call and one copy of ``ctrl`` per tick and one ``mj_getState``
+    per ``every`` ticks, a bias against the env side.
     """
 
     def __init__(self, model, every: int, nstep: int) -> None:
@@ -108,33 +115,47 @@ class _RawReplay:
         self.spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self.size = mujoco.mj_stateSize(model, self.spec)
         self.every = every
-        self.steps_each = every * nstep
+        self.nstep = nstep
         self.ticks = 0
-        self.states: list[np.ndarray] = []
+        self.segments: list[tuple[np.ndarray, list[np.ndarray]]] = []
         self.steps = 0
         self.wall = 0.0
+        self.exact = True
 
-    def __call__(self, plant) -> None:
+    def _snapshot(self, plant) -> np.ndarray:
         import mujoco
 
+        state = np.empty(self.size)
+        mujoco.mj_getState(plant.robot.model, plant.robot.data, state, self.spec)
+        return state
+
+    def __call__(self, plant) -> None:
+        if self.segments:
+            self.segments[-1][1].append(plant.robot.data.ctrl.copy())
         if self.ticks % self.every == 0:
-            state = np.empty(self.size)
-            mujoco.mj_getState(plant.robot.model, plant.robot.data, state, self.spec)
-            self.states.append(state)
+            self.segments.append((self._snapshot(plant), []))
         self.ticks += 1
 
     def replay(self) -> None:
-        """Time raw ``mj_step`` from the snapshots taken so far, then forget them."""
+        """Time raw ``mj_step`` through the segments recorded so far, then forget them (the
+        next tick starts a new snapshot)."""
         import mujoco
 
-        model, data, n = self.model, self.data, self.steps_each
-        for state in self.states:
+        model, data, n = self.model, self.data, self.nstep
+        after = np.empty(self.size)
+        for k, (state, controls) in enumerate(self.segments):
             mujoco.mj_setState(model, data, state, self.spec)
-            t0 = time.perf_counter()
-            mujoco.mj_step(model, data, n)
-            self.wall += time.perf_counter() - t0
-            self.steps += n
-        self.states.clear()
+            for ctrl in controls:
+                data.ctrl[:] = ctrl
+                t0 = time.perf_counter()
+                mujoco.mj_step(model, data, n)
+                self.wall += time.perf_counter() - t0
+            self.steps += n * len(controls)
+            if k + 1 < len(self.segments):
+                mujoco.mj_getState(model, data, after, self.spec)
+                self.exact = self.exact and np.array_equal(after, self.segments[k + 1][0])
+        self.segments.clear()
+        self.ticks = 0
 
 
 def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, int, float]]:
@@ -188,6 +209,7 @@ def bench_env(env_id: str, *, repeats: int = 3, seed: int = 0) -> dict[str, Any]
     per_type_steps: dict[str, list[int]] = defaultdict(list)
     total_steps, total_wall, total_primitives = 0, 0.0, 0
     deterministic = True
+    exact = True
     for r in range(repeats):
         raw = _RawReplay(model, SNAPSHOT_EVERY, nstep)
         records = _episode(env, seed + r, raw)
@@ -198,6 +220,7 @@ def bench_env(env_id: str, *, repeats: int = 3, seed: int = 0) -> dict[str, Any]
         for primitive, s, w in records:
             per_type[primitive].append(w)
             per_type_steps[primitive].append(s)
+        exact = exact and raw.exact
         env_rate = steps / wall if wall > 0 else 0.0
         raw_rate = raw.steps / raw.wall if raw.wall > 0 else 0.0
         env_rates.append(env_rate)
@@ -227,6 +250,7 @@ def bench_env(env_id: str, *, repeats: int = 3, seed: int = 0) -> dict[str, Any]
         "reset_s": round(statistics.median(reset_s), 4),
         "peak_rss_mb": round(_peak_rss_mb(), 1),
         "deterministic": deterministic,
+        "replay_exact": exact,
     }
 
 
@@ -363,7 +387,8 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
         "**ratio** = physics steps/s inside `env.step` (scripted pick, place, release, push, "
         "slide; the step call's whole wall time) / raw `mj_step` steps/s of the same model "
         f"replayed from the env's own states (snapshots every {s['snapshot_every_ticks']} "
-        f"control ticks, controls held); median over {s['repeats']} repeats, each pair measured "
+        "control ticks, the env's controls replayed tick by tick: the same physics, bitwise); "
+        f"median over {s['repeats']} repeats, each pair measured "
         "back to back in one process per env. Goal 0.9, floor 0.83.",
         "",
     ]

@@ -30,6 +30,8 @@ def test_bench_one_env_writes_json_and_markdown(tmp_path):
     assert env["env_id"] == "GraspRobustness-Melfa-v0"
     assert env["physics_steps"] > 0 and env["ratio"] > 0.0
     assert env["primitives"]["grasp"]["count"] == 1
+    # raw mj_step replayed the env's own physics bitwise: both sides of the ratio did the same work
+    assert env["replay_exact"] is True and env["deterministic"] is True
     for key in ("cpu", "cores", "python", "mujoco", "date"):
         assert key in result["machine"]
     assert "GraspRobustness-Melfa-v0" in md.read_text()
