@@ -106,6 +106,19 @@ class HybridActionVector(gym.ActionWrapper):
     def action_masks(self) -> np.ndarray:
         return self.env.unwrapped.action_masks()
 
+    @staticmethod
+    def encode(action: dict) -> np.ndarray:
+        """The vector of a Dict action (what :meth:`action` decodes back to it); parameters the
+        action leaves out are 0 (the primitive does not read them)."""
+        vec = np.zeros(9, np.float32)
+        vec[0] = int(action["primitive"])
+        for key in ("position", "yaw", "tilt"):
+            if key in action:
+                vec[LAYOUT[key]] = np.asarray(action[key], np.float32).reshape(-1)
+        vec[7] = int(action.get("movement", 0))
+        vec[8] = int(action.get("preshape", 0))
+        return vec
+
 
 class ActionMaskObservation(gym.ObservationWrapper):
     """``{"observation": obs, "action_mask": the primitive mask as 0/1 floats}``."""

@@ -20,6 +20,11 @@ Writes to ``--out``: ``model.zip``, ``vecnormalize.pkl``, ``checkpoints/``, ``ep
 row per finished training episode: timesteps, success, return, length, removed) and ``run.json``
 (the settings, the timesteps done, the wall time). ``--max-wall-s`` stops training early, at the
 end of a rollout, so a run fits a wall-time budget on a shared machine (run.json says so).
+
+``--bc-episodes N`` (hybrid_ppo) warm-starts the policy from the scripted planner
+(:func:`planners.planner_for`): N planner episodes are recorded through the same wrappers, the
+policy is fitted to their actions by maximum likelihood and its value head to their returns
+(:func:`behaviour_cloning`), then PPO trains on as usual. Their wall time counts in the run's.
 """
 
 from __future__ import annotations
@@ -235,6 +240,83 @@ def load_model(algo: str, path):
     return SAC.load(path, device="cpu")
 
 
+# -- a warm start from the scripted planner --------------------------------------------------------
+
+
+def planner_demonstrations(env_id: str, episodes: int, seed: int, gamma: float) -> dict:
+    """Run the scripted planner (:func:`planners.planner_for`) through the hybrid wrappers and
+    record, per step, the observation dict, the action as the policy stores it and the discounted
+    return from that step. Seeds ``seed + i``; returns arrays and the planner's success rate."""
+    from hybrid_ppo import HybridActionVector
+    from planners import planner_for
+
+    import mp_gym  # noqa: F401  (registers the envs)
+
+    env = wrap(gym.make(env_id), "hybrid_ppo")
+    planner = planner_for(env_id)
+    obs_rows, mask_rows, actions, returns, successes = [], [], [], [], []
+    for i in range(episodes):
+        obs, info = env.reset(seed=seed + i)
+        planner.reset(env, info)
+        rewards = []
+        done = False
+        while not done:
+            action = HybridActionVector.encode(planner.act(env, obs, info))
+            obs_rows.append(obs["observation"])
+            mask_rows.append(obs["action_mask"])
+            actions.append(action)
+            obs, reward, terminated, truncated, info = env.step(action)
+            rewards.append(float(reward))
+            done = terminated or truncated
+        successes.append(bool(info.get("is_success", False)))
+        g, back = 0.0, []
+        for r in reversed(rewards):
+            g = r + gamma * g
+            back.append(g)
+        returns.extend(reversed(back))
+    env.close()
+    return {
+        "observation": np.asarray(obs_rows, np.float32),
+        "action_mask": np.asarray(mask_rows, np.float32),
+        "actions": np.asarray(actions, np.float32),
+        "returns": np.asarray(returns, np.float32),
+        "success_rate": float(np.mean(successes)) if successes else 0.0,
+    }
+
+
+def behaviour_cloning(model, venv, demos: dict, *, epochs: int, lr: float = 1e-3) -> dict:
+    """Fit the hybrid policy to the planner's actions (maximum likelihood of the stored action
+    under the masked hybrid distribution) and its value head to their discounted returns, after
+    seeding the observation statistics with the demonstrations' observations. PPO then goes on
+    from this policy."""
+    import torch as th
+
+    venv.obs_rms["observation"].update(demos["observation"].astype(np.float64))
+    obs = venv.normalize_obs(
+        {"observation": demos["observation"], "action_mask": demos["action_mask"]}
+    )
+    policy = model.policy
+    tensors = {k: th.as_tensor(np.asarray(v, np.float32)) for k, v in obs.items()}
+    actions = th.as_tensor(demos["actions"])
+    returns = th.as_tensor(demos["returns"])
+    optim = th.optim.Adam(policy.parameters(), lr=lr)
+    n = len(actions)
+    gen = th.Generator().manual_seed(0)
+    losses = []
+    for _ in range(epochs):
+        order = th.randperm(n, generator=gen)
+        for start in range(0, n, 64):
+            idx = order[start : start + 64]
+            batch = {k: v[idx] for k, v in tensors.items()}
+            values, log_prob, _ = policy.evaluate_actions(batch, actions[idx])
+            loss = -log_prob.mean() + 0.5 * ((values.flatten() - returns[idx]) ** 2).mean()
+            optim.zero_grad()
+            loss.backward()
+            optim.step()
+            losses.append(loss.item())
+    return {"samples": n, "epochs": epochs, "final_loss": round(float(np.mean(losses[-10:])), 4)}
+
+
 # -- callbacks ------------------------------------------------------------------------------------
 
 
@@ -325,6 +407,14 @@ def parse_args(argv=None):
     p.add_argument(
         "--hyper", default="{}", help='JSON overrides of the hyperparameters, e.g. {"n_steps": 64}'
     )
+    p.add_argument(
+        "--bc-episodes",
+        type=int,
+        default=0,
+        help="hybrid_ppo: first clone the scripted planner from this many episodes (seeds "
+        "100000+), then train with PPO; their wall time counts in the run's",
+    )
+    p.add_argument("--bc-epochs", type=int, default=200, help="passes over the demonstrations")
     return p.parse_args(argv)
 
 
@@ -340,14 +430,27 @@ def main(argv=None) -> dict:
     venv = normalize(make_vec_env(args.env, args.algo, args.seed, args.n_envs), args.algo)
     tb = str(out / "tb") if args.tensorboard else None
     model = build_model(args.algo, venv, args.seed, tb, overrides)
-    progress, cbs = callbacks(
-        out, args.timesteps, args.n_envs, args.checkpoint_every, args.max_wall_s
-    )
     t0 = time.time()
+    bc = None
+    if args.bc_episodes > 0:
+        if args.algo != "hybrid_ppo":
+            raise SystemExit("--bc-episodes: only with --algo hybrid_ppo")
+        gamma = {**HYPERS[args.algo], **overrides}["gamma"]
+        demos = planner_demonstrations(args.env, args.bc_episodes, 100_000 + args.seed, gamma)
+        bc = behaviour_cloning(model, venv, demos, epochs=args.bc_epochs)
+        bc.update(
+            episodes=args.bc_episodes,
+            planner_success_rate=round(demos["success_rate"], 3),
+            wall_s=round(time.time() - t0, 1),
+        )
+        print(f"behaviour cloning: {json.dumps(bc)}", flush=True)
+    budget = None if args.max_wall_s is None else max(0.0, args.max_wall_s - (time.time() - t0))
+    progress, cbs = callbacks(out, args.timesteps, args.n_envs, args.checkpoint_every, budget)
+    t_rl = time.time()
     try:
         model.learn(total_timesteps=args.timesteps, callback=cbs)
     finally:
-        wall = time.time() - t0
+        wall, rl_wall = time.time() - t0, time.time() - t_rl
         model.save(out / "model.zip")
         venv.save(str(out / "vecnormalize.pkl"))
         venv.close()
@@ -358,12 +461,13 @@ def main(argv=None) -> dict:
         "timesteps": int(model.num_timesteps),
         "timesteps_requested": args.timesteps,
         "stopped_by_wall_budget": bool(progress.stopped_early),
-        "wall_s": round(wall, 1),
-        "wall_s_per_1000_steps": round(1000 * wall / max(1, model.num_timesteps), 1),
+        "wall_s": round(wall, 1),  # the whole run: demonstrations, cloning and RL
+        "wall_s_per_1000_steps": round(1000 * rl_wall / max(1, model.num_timesteps), 1),
         "seed": args.seed,
         "n_envs": args.n_envs,
         "hyperparameters": json.loads(json.dumps(hyper, default=str)),
         "code_hash": started_on,
+        "behaviour_cloning": bc,
     }
     (out / "run.json").write_text(json.dumps(run, indent=2) + "\n")
     print(json.dumps(run))

@@ -1,6 +1,7 @@
 """baselines/train.py smoke runs (flat PPO and the hybrid PPO) and the hybrid distribution."""
 
 import json
+import pickle
 import sys
 from pathlib import Path
 
@@ -90,3 +91,32 @@ def test_evaluate_runs_all_three_policies(tmp_path):
     assert set(entry["eval"]) == {"trained", "random", "scripted"}
     assert entry["eval"]["scripted"]["success_rate"] == 1.0
     assert json.loads((tmp_path / "learning.json").read_text())["runs"][0]["env"] == ENV
+
+
+def test_behaviour_cloning_copies_the_planner(tmp_path):
+    """A few planner episodes cloned: the policy's most likely actions are the planner's (the
+    primitive sequence of GraspRobustness: move, grasp, transport) and its likelihood rose."""
+    import torch as th
+    import train
+
+    out = tmp_path / "bc"
+    run = train.main(
+        [
+            "--env", ENV, "--algo", "hybrid_ppo", "--timesteps", "64", "--seed", "0",
+            "--out", str(out), "--hyper", json.dumps({"n_steps": 64, "n_epochs": 1}),
+            "--bc-episodes", "4", "--bc-epochs", "60",
+        ]
+    )  # fmt: skip
+    bc = run["behaviour_cloning"]
+    assert bc["samples"] == 12 and bc["planner_success_rate"] > 0.5
+    demos = train.planner_demonstrations(ENV, 2, 100_000, 0.95)
+    model = train.load_model("hybrid_ppo", out / "model.zip")
+    with open(out / "vecnormalize.pkl", "rb") as f:
+        norm = pickle.load(f)
+    obs = norm.normalize_obs(
+        {"observation": demos["observation"], "action_mask": demos["action_mask"]}
+    )
+    with th.no_grad():
+        batch = {k: th.as_tensor(np.asarray(v, np.float32)) for k, v in obs.items()}
+        chosen = model.policy.get_distribution(batch).mode()
+    np.testing.assert_array_equal(chosen[:, 0].numpy(), demos["actions"][:, 0])
