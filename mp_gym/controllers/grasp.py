@@ -12,6 +12,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from mp_gym.controllers.base import DOWN, BlockWatch, Controller, ForceWatch, hand_rotation
+from mp_gym.robot.arm import orientation_error
 
 
 class GraspDetector:
@@ -151,10 +152,16 @@ class RobustGrasp(_GraspBase):
         a tilt error is turned back to top-down (the arm knows gravity), its roll about the
         vertical kept, while backing off ``retreat`` m along the approach to clear the object.
       - alignment (Eq. 1): move forward until a contact, then tell from the sensors what was
-        touched. The fingertip pads' readings (not the grasping pads) of both sides of the
+        touched. The hand is held at the grasp's orientation while it moves (top-down, the roll
+        kept, ``level_gain``), so its fingertips land on a flat support together, not one side
+        first. The fingertip pads' readings (not the grasping pads) of both sides of the
         opposition at once, with no net torque: the support (the table), the object lies between
-        the fingers or beside the hand; close. A grasping (inner) pad: the object is between the
-        fingers; close. The fingertips of one side only, still alone after pressing on for
+        the fingers or beside the hand; close. A grasping (inner) pad of one side while the wrist
+        feels that contact push back along the approach (at least ``stand_ratio`` of the pad's
+        reading, or ``stand_force`` N): the pad's edge stands on the object's top (a pad rubbing
+        an object's side meets it across the approach); re-centre as below. Otherwise a grasping
+        pad: the object is between the fingers; close. The fingertips of one side only, still
+        alone after pressing on for
         ``probe_time``: a fingertip stands on the object's top; *re-centre*: back off and move
         the tool centre point ``recentre_gain`` of the way to that contact's tactile centroid
         (the object's centre lies within its radius of the contact, on either side: halving the
@@ -165,17 +172,28 @@ class RobustGrasp(_GraspBase):
       - sliding grasp (Eq. 2): close the fingers while keeping light contact with the support:
         v = -v_z if F_z <= -F_t, 0 if |F_z| < F_t, v_z if F_z >= F_t. Ends when the fingers stop.
         Closing from the support, F_z is read against a light press (``support_preload`` N), so
-        the fingertips follow the table as the fingers flex (the contact the paper keeps).
+        the fingertips follow the table as the fingers flex (the contact the paper keeps): the
+        landing's press (tens of N) is first eased off to it (at most ``unload_time`` s), then
+        the fingers close (pressed
+        hard, a fingertip sticks to the table while the others close, and the hand closes
+        lopsided over a low object), and the tcp follows the fingertips down by as much as the
+        flexing fingers lift them (their forward kinematics, up to ``max_follow`` m, while not
+        pressing harder than the band), so they pass under a low object's equator (an 18 mm
+        marker) rather than over its top.
       - finger lost: if the grasping pads of only one side touch the object when the fingers
-        stop, open, move over the contact (tactile centroid, at most ``max_shift``) at the height
-        where this grasp began, and retry.
+        stop, open, move over the contact (tactile centroid, at most ``max_shift``; half the way
+        along the opposition, as the object lies inside that finger, all the way across it) at
+        the height where this grasp began, and retry.
       - missed: no grasping pad touches: open and retry at the next offset of ``SEARCH`` (hand
         frame, from the first attempt's centre), searching for an object beside the hand.
       - force adaptation: squeeze harder (the state's grip force, else 1.5 x the default), then
         lift ``heft`` m and check the object is still in the hand (the detector: tactile and
         finger joints). Success if so; else the missed retry while retries and time are left.
 
-    Retries descend fast (``fast_speed``) down to 3 cm above the depth of the previous contact.
+    A retry first lets go: the fingers open while the hand withdraws slowly along the approach
+    (``release_speed``, at most ``release_time`` s), so a finger caught against the object does
+    not drag or tip it over as the hand moves off. Retries descend fast (``fast_speed``) down to
+    3 cm above the depth of the previous contact.
     A retry starts only while ``retry_time`` s are left of ``time_budget`` (set the state's
     timeout above it: the Tombatossals factory gives the robust grasp
     :data:`mp_gym.embodiments.tombatossals.ROBUST_GRASP_TIMEOUT`).
@@ -207,11 +225,25 @@ class RobustGrasp(_GraspBase):
         time_budget: float = 24.0,
         retry_time: float = 5.0,
         support_preload: float = 3.0,
+        unload_time: float = 0.4,
+        max_follow: float = 0.015,
+        stand_ratio: float = 0.5,
+        stand_force: float = 15.0,
+        release_speed: float = 0.02,
+        release_time: float = 1.5,
+        level_gain: float = 4.0,
         **kwargs,
     ) -> None:
         super().__init__(robot, **kwargs)
         self.detector = detector
         self.support_preload = support_preload
+        self.unload_time = unload_time
+        self.max_follow = max_follow
+        self.stand_ratio = stand_ratio
+        self.stand_force = stand_force
+        self.release_speed = release_speed
+        self.release_time = release_time
+        self.level_gain = level_gain
         self.torque_threshold = torque_threshold
         self.force_z_threshold = force_z_threshold
         self.lateral_speed = lateral_speed
@@ -239,6 +271,7 @@ class RobustGrasp(_GraspBase):
         self._probe = 0  # ticks since a one-sided fingertip contact began
         self._goal_pos = np.zeros(3)
         self._goal_rot = np.eye(3)
+        self._level_rot = np.eye(3)  # the grasp's orientation: top-down, the estimate's roll
         self._centre = np.zeros(3)  # first attempt's tcp at the start of its descent
         self._safe = np.zeros(3)  # where the first descent began (free space above the object)
         self._depth: float | None = None  # travel of the last contact, from the safe height
@@ -251,6 +284,11 @@ class RobustGrasp(_GraspBase):
             )
             for f in robot.spec.fingers
         }
+        self._closing = False  # sliding grasp: the fingers were told to close
+        self._closing_tick = 0  # the sliding grasp's tick when they were
+        self._released = True  # regrasp: the hand has let go (opened) before moving off
+        self._tip0 = 0.0  # the pads' advance beyond the tcp when the closing began
+        self._depth0 = 0.0  # tcp travel (from the safe height) when the closing began
 
     # -- sensing ---------------------------------------------------------------------------------
 
@@ -280,6 +318,17 @@ class RobustGrasp(_GraspBase):
             return None
         return np.average(np.array(points), axis=0, weights=weights)
 
+    def _tip_advance(self) -> float:
+        """How far (m) the finger pads reach beyond the tcp along the approach: per side its
+        farthest pad, the mean of the sides (the fingers' forward kinematics)."""
+        pos, rot = self.robot.arm.tcp_pose()
+        centres = self.robot.hand.pad_centres()
+        reach = [
+            max(float(np.dot(centres[f] - pos, rot[:, 2])) for f in side)
+            for side in self.detector.sides
+        ]
+        return float(np.mean(reach))
+
     def _lateral(self, point: np.ndarray) -> np.ndarray:
         """The part of ``point - tcp`` across the approach axis (world)."""
         pos, rot = self.robot.arm.tcp_pose()
@@ -289,7 +338,15 @@ class RobustGrasp(_GraspBase):
     # -- phases ----------------------------------------------------------------------------------
 
     def _hand_twist(self, vx: float, vy: float, vz: float) -> None:
-        self._v[:] = (vx, vy, vz, 0.0, 0.0, 0.0)
+        """Translate in hand axes, the hand held at the grasp's orientation (top-down, the roll
+        kept): a level hand lands all its fingertips on a flat support at once."""
+        rot = self.robot.arm.tcp_pose()[1]
+        w = rot.T @ (self.level_gain * orientation_error(rot, self._level_rot))
+        norm = float(np.linalg.norm(w))
+        if norm > 0.5:
+            w *= 0.5 / norm
+        self._v[:3] = (vx, vy, vz)
+        self._v[3:] = w
         self.robot.arm.set_twist(self._v, "hand")
 
     def _enter(self, phase: str) -> None:
@@ -315,10 +372,20 @@ class RobustGrasp(_GraspBase):
             if self.hand_ready():
                 pos, rot = self.robot.arm.tcp_pose()
                 self._goal_rot = hand_rotation(DOWN, None, rot)
+                self._level_rot = self._goal_rot.copy()
                 self._goal_pos = pos - self.retreat * rot[:, 2]
                 self._after = "first"
                 self._enter("reorient")
             return
+        if self.phase == "regrasp" and not self._released:
+            # let go before moving off: the opening fingers withdraw slowly from where they
+            # closed, so a finger caught against the object does not drag or tip it
+            if hand.is_settled() or self._phase_ticks * period > self.release_time:
+                self._released = True
+                self._phase_ticks = 0
+            else:
+                self._hand_twist(0.0, 0.0, -self.release_speed)
+                return
         if self.phase in ("reorient", "regrasp", "recentre"):
             speed = 0.05 if self.phase == "recentre" else 0.1
             dist, ang = self.servo_to(self._goal_pos, self._goal_rot, speed)
@@ -330,18 +397,7 @@ class RobustGrasp(_GraspBase):
             self._alignment()
             return
         if self.phase == "sliding_grasp":
-            # on the support, the band is centred on a light press so that the fingertips stay
-            # on it (and slide under a low object) while the fingers close
-            f_z = self.force.read()[2] + (self.support_preload if self._on_support else 0.0)
-            if f_z <= -self.force_z_threshold:
-                self._hand_twist(0.0, 0.0, -0.02)
-            elif f_z >= self.force_z_threshold:
-                self._hand_twist(0.0, 0.0, 0.02)
-            else:
-                self.robot.arm.stop()
-            if hand.is_settled() and self._phase_ticks > self._settle_ticks:
-                self.robot.arm.stop()
-                self._check_fingers()
+            self._sliding_grasp()
             return
         if self.phase == "force_adaptation":
             if hand.is_settled() and self._phase_ticks > self._settle_ticks:
@@ -377,6 +433,18 @@ class RobustGrasp(_GraspBase):
         grip = self._sides(pads, 0, self.contact_force)
         tips = self._sides(pads, 1, self.contact_force)
         travel = self.forward_travel()
+        if any(grip) and not all(grip):
+            # one side's grasping pad: on the object's side (it stands between the fingers), or
+            # the pad's edge standing on the object's top, the wrist then feeling the contact
+            # push back along the approach about as hard as the pad reads it
+            side = self.detector.sides[grip.index(True)]
+            pad = sum(pads[f][0] for f in side)
+            push = -float(wrench[2])
+            stands = push >= self.force_z_threshold and (
+                push >= self.stand_ratio * pad or push >= self.stand_force
+            )
+            if stands and self.recentres < self.max_recentres and self._recentre(side):
+                return
         if any(grip):  # a grasping pad on the object: it stands between the fingers
             self._close()
             return
@@ -431,7 +499,7 @@ class RobustGrasp(_GraspBase):
         pos, rot = self.robot.arm.tcp_pose()
         step = self.recentre_gain * self._lateral(point)
         self._goal_pos = pos + step - self.backoff * rot[:, 2]
-        self._goal_rot = rot.copy()
+        self._goal_rot = self._level_rot.copy()
         self._after = "recentre"
         self._enter("recentre")
         return True
@@ -439,8 +507,53 @@ class RobustGrasp(_GraspBase):
     def _close(self) -> None:
         self.robot.arm.stop()
         self._depth = self._travel_from_safe()
-        self.robot.hand.close()
+        self._closing = False
         self._enter("sliding_grasp")
+        if not self._on_support:
+            self._start_closing()
+
+    def _start_closing(self) -> None:
+        self._closing = True
+        self._closing_tick = self._phase_ticks
+        self._depth0 = self._travel_from_safe()
+        self._tip0 = self._tip_advance()
+        self.robot.hand.close()
+
+    def _sliding_grasp(self) -> None:
+        """Eq. 2. On the support, the band is centred on a light press (``support_preload``):
+        the landing's press is first eased off to it, then the fingers close while the tcp
+        follows them down by as much as flexing lifts their pads (their kinematics), so the
+        fingertips stay on the support and pass under a low object's equator."""
+        hand = self.robot.hand
+        period = self.robot.control_period
+        f_z = self.force.read()[2] + (self.support_preload if self._on_support else 0.0)
+        thr = self.force_z_threshold
+        if f_z <= -thr:
+            # pressing harder than the band: back off; from the support the harder the faster,
+            # to ease the landing's press (tens of N) off quickly
+            v = -min(0.05, 0.01 * (-f_z - thr)) if self._on_support else -0.02
+        elif f_z >= thr:
+            v = 0.02
+        else:
+            v = 0.0
+        if self._on_support:
+            if not self._closing:
+                if f_z > -thr or self._phase_ticks * period > self.unload_time:
+                    self._start_closing()
+            elif f_z > -thr:  # not pressing harder than the band: follow the tips down
+                want = self._depth0 + min(self._tip0 - self._tip_advance(), self.max_follow)
+                v += float(np.clip(5.0 * (want - self._travel_from_safe()), -0.05, 0.05))
+        if v != 0.0:
+            self._hand_twist(0.0, 0.0, v)
+        else:
+            self.robot.arm.stop()
+        if (
+            self._closing
+            and hand.is_settled()
+            and self._phase_ticks - self._closing_tick > self._settle_ticks
+        ):
+            self.robot.arm.stop()
+            self._check_fingers()
 
     def _check_fingers(self) -> None:
         pads = self._pads()
@@ -477,6 +590,10 @@ class RobustGrasp(_GraspBase):
         if why == "finger_lost":
             point = self._centroid(side)
             lateral = self._lateral(point) if point is not None else np.zeros(3)
+            # the touching finger's inner pad met the object's near side, so along the
+            # opposition the object lies inside that finger: half the way; across it (hand y)
+            # the other side's fingers swept by it: all the way over the contact
+            lateral -= 0.5 * np.dot(lateral, rot[:, 0]) * rot[:, 0]
             norm = float(np.linalg.norm(lateral))
             if norm > self.max_shift:
                 lateral *= self.max_shift / norm
@@ -491,9 +608,10 @@ class RobustGrasp(_GraspBase):
         # back to the safe height along the approach, over the new target
         up = np.dot(target - self._safe, rot[:, 2])
         self._goal_pos = target - up * rot[:, 2]
-        self._goal_rot = rot.copy()
+        self._goal_rot = self._level_rot.copy()
         self.robot.hand.preshape(self.preshape_name, self.pregrasp_size)
         self.phase_log.append(why)
         self._after = "regrasp"
+        self._released = False
         self._enter("regrasp")
         return True

@@ -1,0 +1,115 @@
+"""The robust grasp on thin and low objects: the marker lying on the table (18 mm x 130 mm,
+15 g) and a grasping pad's edge landing on a can's top."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+import mp_gym  # noqa: F401  (registers the environments)
+from mp_gym.envs.spaces import MAX_TILT_DEG, MAX_YAW_DEG, to_normalised
+from mp_gym.experiments import grasp_robustness
+
+MARKER = grasp_robustness._objects().index("marker")
+FIRST_TRY = ["preshape", "reorient", "alignment", "sliding_grasp", "force_adaptation", "heft"]
+
+
+def _run(env, target, approach=None, hook=None):
+    """Move to ``target`` (with the estimate's tilt and roll if given), grasp with the robust
+    grasp (``hook`` called with it once built), lift 18 cm; returns (success, the grasp)."""
+    u = env.unwrapped
+    built = {}
+    grasp_builder = u.factory._grasp
+
+    def capture(state):
+        built["controller"] = grasp_builder(state)
+        if hook is not None:
+            hook(built["controller"])
+        return built["controller"]
+
+    u.factory._grasp = capture
+    move = {"primitive": 0, "position": to_normalised(target), "movement": 0, "preshape": 2}
+    lift = {"primitive": 1, "movement": 1}
+    if approach is not None:
+        tilt = np.array(grasp_robustness._tilt_of(approach["direction"])) / MAX_TILT_DEG
+        yaw = np.array([approach["yaw"] / MAX_YAW_DEG])
+        move.update(tilt=tilt, yaw=yaw)
+        lift.update(tilt=tilt, yaw=yaw)
+    env.step(move)
+    env.step({"primitive": 5, "preshape": 2})
+    lift["position"] = to_normalised(u.robot.arm.tcp_pose()[0] + [0.0, 0.0, 0.18])
+    *_, info = env.step(lift)
+    return bool(info["is_success"]), built["controller"]
+
+
+def _marker_trial(trial: int, hook=None):
+    """The experiment's robust trial ``trial`` on the marker (no approach error)."""
+    env = gym.make("GraspRobustness-Tombatossals-v0", object="marker", grasp_controller="robust")
+    try:
+        _, info = env.reset(seed=MARKER * 1000 + trial)
+        approach = info["approach"]
+        return _run(env, np.asarray(approach["position"], dtype=float), approach, hook)
+    finally:
+        env.close()
+
+
+def test_the_marker_is_grasped_at_the_first_sliding_grasp():
+    # trials the sliding grasp used to miss (the light round marker squirted out from under
+    # fingertips that rose over its top while the fingers closed)
+    for trial in (0, 1):
+        ok, grasp = _marker_trial(trial)
+        assert ok, (trial, grasp.phase_log)
+        assert grasp.phase_log == FIRST_TRY, (trial, grasp.phase_log)
+
+
+def test_closing_from_the_table_eases_the_landing_off_and_follows_the_fingertips_down():
+    seen = {}
+
+    def hook(grasp):
+        def wrap(name):
+            method = getattr(grasp, name)
+
+            def watched(*args):
+                if name not in seen:  # the wrench last read (no new, noisy reading)
+                    seen[name] = (grasp.force.value[2], grasp.robot.arm.tcp_pose()[0][2])
+                return method(*args)
+
+            setattr(grasp, name, watched)
+
+        for name in ("_close", "_start_closing", "_check_fingers"):
+            wrap(name)
+
+    ok, grasp = _marker_trial(0, hook)
+    assert ok, grasp.phase_log
+    assert grasp._on_support  # every fingertip landed on the table first
+    landing_fz, _ = seen["_close"]
+    closing_fz, closing_z = seen["_start_closing"]
+    _, closed_z = seen["_check_fingers"]
+    # the landing pressed the tips onto the table with tens of N; the fingers began to close
+    # only once that was eased off to the light preload (within the band around it)
+    assert landing_fz < -15.0, landing_fz
+    assert closing_fz + grasp.support_preload > -grasp.force_z_threshold, closing_fz
+    # while they closed, the tcp followed the fingertips down, by at most max_follow (and the
+    # band's own 2 cm/s descent, a few ticks of it, where the tips were off the table)
+    drop = closing_z - closed_z
+    assert 0.003 < drop < grasp.max_follow + 0.006, drop
+
+
+def test_a_grasping_pad_standing_on_the_can_top_recentres_instead_of_closing():
+    # seed 4, 2 cm off the can's axis along the opposition: the thumb's inner pad lands on the
+    # can's rim and the wrist feels it push back along the approach (about 22 N for 24 N on the
+    # pad). Closing there left the thumb on the top and the fingers closing over it (missed);
+    # the robust grasp re-centres over the contact and grasps the can around its body.
+    env = gym.make("GraspRobustness-Tombatossals-v0", object="can", grasp_controller="robust")
+    try:
+        env.reset(seed=4)
+        u = env.unwrapped
+        centre, _ = u.world.object_pose(u.data, "can")
+        rot = u.robot.arm.tcp_pose()[1]
+        target = np.array([centre[0], centre[1], 0.12 + u.approach_height]) - 0.02 * rot[:, 0]
+        ok, grasp = _run(env, target)
+    finally:
+        env.close()
+    assert ok, grasp.phase_log
+    assert grasp.phase_log[:4] == ["preshape", "reorient", "alignment", "recentre"]
+    assert grasp.phase_log[-3:] == ["sliding_grasp", "force_adaptation", "heft"]
