@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from mp_gym.robot.arm import orientation_error
+from mp_gym.robot.arm import OrientationError
 
 #: Hand frame: z is the approach direction (out of the palm), x the fingers' opposition axis.
 DOWN = np.array([0.0, 0.0, -1.0])
@@ -56,6 +56,7 @@ class Controller:
         self.phase = ""
         self._twist = np.zeros(6)
         self._lin, self._ang = self._twist[:3], self._twist[3:]  # views, made once
+        self._orientation_error = OrientationError()
 
     def start(self) -> None:
         """Begin from the robot's present state."""
@@ -93,7 +94,7 @@ class Controller:
         ``extra`` (world linear velocity) is added, e.g. an obstacle's repulsion.
         Returns the position error (m) and the orientation error (rad).
         """
-        pos, rot = self.robot.arm.tcp_pose()
+        pos, rot = self.robot.arm.tcp_pose_views()
         twist, lin, angular = self._twist, self._lin, self._ang
         # math.sqrt(x.dot(x)) is np.linalg.norm(x) for a vector, without its per-call overhead
         np.subtract(pos_target, pos, out=lin)
@@ -106,7 +107,7 @@ class Controller:
             lin *= max_speed / speed
         ang = 0.0
         if rot_target is not None:
-            angular[:] = orientation_error(rot, rot_target)
+            self._orientation_error(rot, rot_target, angular)
             ang = math.sqrt(angular.dot(angular))
             angular *= rot_gain
             if ang * rot_gain > max_rot_speed:

@@ -56,13 +56,34 @@ def as_index(ids: np.ndarray) -> slice | np.ndarray:
     return ids
 
 
+class OrientationError:
+    """:func:`orientation_error` with scratch buffers of its own, writing into ``out``: no
+    allocation per call (a control tick's)."""
+
+    def __init__(self) -> None:
+        self._prod = np.empty((3, 3))
+        self._flat = self._prod.reshape(9)
+        self._quat = np.empty(4)
+
+    def __call__(self, rot: np.ndarray, rot_target: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """``rot``, ``rot_target``: 3x3 world rotations; ``out``: (3,)."""
+        if not rot.flags.c_contiguous:
+            rot = np.ascontiguousarray(rot)
+        if not rot_target.flags.c_contiguous:
+            rot_target = np.ascontiguousarray(rot_target)
+        mujoco.mju_mulMatMatT(self._prod, rot_target, rot)  # rot_target @ rot.T
+        mujoco.mju_mat2Quat(self._quat, self._flat)
+        mujoco.mju_quat2Vel(out, self._quat, 1.0)
+        return out
+
+
 def orientation_error(rot: np.ndarray, rot_target: np.ndarray) -> np.ndarray:
     """Rotation vector (3,) in world axes taking ``rot`` to ``rot_target`` (both 3x3 world)."""
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, (rot_target @ rot.T).ravel())  # a fresh C-ordered product
-    err = np.empty(3)
-    mujoco.mju_quat2Vel(err, quat, 1.0)
-    return err
+    return OrientationError()(
+        np.ascontiguousarray(rot, dtype=float),
+        np.ascontiguousarray(rot_target, dtype=float),
+        np.empty(3),
+    )
 
 
 class Arm:
@@ -151,6 +172,9 @@ class Arm:
         self._xpos = data.site_xpos[self._site]
         self._xmat = data.site_xmat[self._site]
         self._xmat33 = self._xmat.reshape(3, 3)
+        self._xpos_ro, self._xmat33_ro = self._xpos.view(), self._xmat33.view()
+        self._xpos_ro.flags.writeable = False
+        self._xmat33_ro.flags.writeable = False
         self._goal = np.zeros(self.n)
         self._target = np.zeros(self.n)
         self._ik_data: mujoco.MjData | None = None
@@ -215,6 +239,11 @@ class Arm:
         so they lag the joints by one physics step (2 ms).
         """
         return self._xpos.copy(), self._xmat33.copy()
+
+    def tcp_pose_views(self) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`tcp_pose` as live read-only views into the data, without copies: for a
+        control tick that reads them at once; they change with the next physics step."""
+        return self._xpos_ro, self._xmat33_ro
 
     def tcp_position(self) -> np.ndarray:
         """Position (3,) of the tcp in the world frame (as in :meth:`tcp_pose`)."""
