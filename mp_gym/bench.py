@@ -32,6 +32,8 @@ from typing import Any
 
 import numpy as np
 
+from mp_gym.robot.spec import CONTROL_PERIOD
+
 #: Control ticks between two state snapshots of the raw replay.
 SNAPSHOT_EVERY = 20
 #: The top-level keys of a benchmark's JSON document (the smoke test checks them).
@@ -181,19 +183,24 @@ def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, i
     return records
 
 
-def bench_env(env_id: str, *, repeats: int = 3, seed: int = 0) -> dict[str, Any]:
-    """Benchmark one env in this process (see the module docstring)."""
+def bench_env(
+    env_id: str, *, repeats: int = 3, seed: int = 0, control_period: float | None = None
+) -> dict[str, Any]:
+    """Benchmark one env in this process (see the module docstring); ``control_period``: the
+    env's (default: its own, :data:`mp_gym.robot.spec.CONTROL_PERIOD`)."""
     import gymnasium as gym
 
     import mp_gym  # noqa: F401  (registers the envs)
 
+    kwargs = {} if control_period is None else {"control_period": float(control_period)}
+
     make_s, reset_s = [], []
     for _ in range(max(1, repeats)):
         t0 = time.perf_counter()
-        env = gym.make(env_id)
+        env = gym.make(env_id, **kwargs)
         make_s.append(time.perf_counter() - t0)
         env.close()
-    env = gym.make(env_id)
+    env = gym.make(env_id, **kwargs)
     for r in range(max(1, repeats)):
         t0 = time.perf_counter()
         env.reset(seed=seed + r)
@@ -261,18 +268,21 @@ def _peak_rss_mb() -> float:
     return rss / 2**20 if sys.platform == "darwin" else rss / 1024  # bytes on macOS, else KiB
 
 
-def _bench_env_job(job: tuple[str, int, int]) -> dict[str, Any]:
-    env_id, repeats, seed = job
-    return bench_env(env_id, repeats=repeats, seed=seed)
+def _bench_env_job(job: tuple) -> dict[str, Any]:
+    env_id, repeats, seed, control_period = job
+    return bench_env(env_id, repeats=repeats, seed=seed, control_period=control_period)
 
 
-def bench_env_isolated(env_id: str, *, repeats: int = 3, seed: int = 0) -> dict[str, Any]:
+def bench_env_isolated(
+    env_id: str, *, repeats: int = 3, seed: int = 0, control_period: float | None = None
+) -> dict[str, Any]:
     """:func:`bench_env` in a fresh (spawned) process, so that its peak RSS is the env's own."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
+    job = (env_id, repeats, seed, control_period)
     with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")) as pool:
-        return pool.submit(_bench_env_job, (env_id, repeats, seed)).result()
+        return pool.submit(_bench_env_job, job).result()
 
 
 # -- experiments -----------------------------------------------------------------------------------
@@ -338,6 +348,7 @@ def run_bench(
     workers=(1, 2),
     isolate: bool = True,
     progress: bool = True,
+    control_period: float | None = None,
 ) -> dict[str, Any]:
     """The whole benchmark as one JSON-able document."""
     from mp_gym.envs import ENV_IDS
@@ -346,7 +357,7 @@ def run_bench(
     run = bench_env_isolated if isolate else bench_env
     envs = []
     for env_id in env_ids:
-        result = run(env_id, repeats=repeats, seed=seed)
+        result = run(env_id, repeats=repeats, seed=seed, control_period=control_period)
         envs.append(result)
         if progress:
             print(
@@ -363,6 +374,7 @@ def run_bench(
             "repeats": repeats,
             "seed": seed,
             "snapshot_every_ticks": SNAPSHOT_EVERY,
+            "control_period_s": control_period or CONTROL_PERIOD,
             "experiment_trials": trials,
         },
         "envs": envs,
@@ -389,7 +401,9 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
         f"replayed from the env's own states (snapshots every {s['snapshot_every_ticks']} "
         "control ticks, the env's controls replayed tick by tick: the same physics, bitwise); "
         f"median over {s['repeats']} repeats, each pair measured "
-        "back to back in one process per env. Goal 0.9, floor 0.83.",
+        "back to back in one process per env. Goal 0.9, floor 0.83. Control period "
+        f"{1e3 * s.get('control_period_s', CONTROL_PERIOD):g} ms (the controllers' tick; "
+        "physics 2 ms).",
         "",
     ]
     head = (
@@ -455,6 +469,13 @@ def add_arguments(parser) -> None:
         help="experiment to time with 1 and 2 workers ('' for none)",
     )
     parser.add_argument("--trials", type=int, default=1, metavar="N")
+    parser.add_argument(
+        "--control-period",
+        type=float,
+        default=None,
+        metavar="S",
+        help=f"the envs' control period in seconds (default: {CONTROL_PERIOD})",
+    )
     parser.add_argument("--json", default="baselines/results/bench.json", metavar="FILE")
     parser.add_argument(
         "--md",
@@ -478,6 +499,7 @@ def run_from_args(args) -> int:
         experiment=args.experiment or None,
         trials=args.trials,
         isolate=not args.in_process,
+        control_period=args.control_period,
     )
     path = Path(args.json)
     path.parent.mkdir(parents=True, exist_ok=True)
