@@ -15,6 +15,7 @@ from mp_gym.asm import load_asm
 from mp_gym.cli import main
 from mp_gym.execution import run_fsm
 from mp_gym.recording import Recorder, Recording, plot_recording
+from mp_gym.robot.spec import CONTROL_PERIOD
 from mp_gym.rollout import make_session, run_asm
 from mp_gym.translation import translate
 
@@ -159,7 +160,7 @@ def test_video_has_the_expected_frames_and_an_overlay(egl, tmp_path):
     trace = run_asm(SHORT, "melfa", video=out)
     assert trace.outcome == "success"
     sim = sum(s.sim_time for s in trace.steps)
-    fps, hold, first_tick = 30, 15, 0.01
+    fps, hold, first_tick = 30, 15, CONTROL_PERIOD
     expected = math.floor((sim - first_tick) * fps + 1e-6) + 1 + hold
     reader = imageio.get_reader(out)
     frames = [f for f in reader]

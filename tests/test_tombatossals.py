@@ -142,12 +142,14 @@ def test_pressing_a_fingertip_on_the_table_raises_its_touch_reading():
     assert not any(robot.hand.in_contact().values())
     before = robot.hand.finger_forces()
     robot.arm.set_twist(np.array([0.0, 0.0, -0.02, 0.0, 0.0, 0.0]))
-    for _ in range(400):
+    for _ in range(robot.ticks(4.0)):
         robot.step()
         if any(robot.hand.in_contact().values()):
             break
+    for _ in range(robot.ticks(0.1)):  # press on 2 mm, then hold
+        robot.step()
     robot.arm.stop()
-    for _ in range(20):
+    for _ in range(robot.ticks(0.2)):
         robot.step()
     after = robot.hand.finger_forces()
     pressed = [f for f in after if after[f] > 1.0]

@@ -7,12 +7,12 @@ oppose each other. Wrenches are the external wrench on the hand, tared at the st
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
 from mp_gym.controllers.base import DOWN, BlockWatch, Controller, ForceWatch, hand_rotation
-from mp_gym.robot.arm import orientation_error
 
 
 class GraspDetector:
@@ -272,6 +272,7 @@ class RobustGrasp(_GraspBase):
         self._goal_pos = np.zeros(3)
         self._goal_rot = np.eye(3)
         self._level_rot = np.eye(3)  # the grasp's orientation: top-down, the estimate's roll
+        self._err = np.zeros(3)
         self._centre = np.zeros(3)  # first attempt's tcp at the start of its descent
         self._safe = np.zeros(3)  # where the first descent began (free space above the object)
         self._depth: float | None = None  # travel of the last contact, from the safe height
@@ -340,13 +341,15 @@ class RobustGrasp(_GraspBase):
     def _hand_twist(self, vx: float, vy: float, vz: float) -> None:
         """Translate in hand axes, the hand held at the grasp's orientation (top-down, the roll
         kept): a level hand lands all its fingertips on a flat support at once."""
-        rot = self.robot.arm.tcp_pose()[1]
-        w = rot.T @ (self.level_gain * orientation_error(rot, self._level_rot))
-        norm = float(np.linalg.norm(w))
+        rot = self.robot.arm.tcp_pose_views()[1]
+        err = self._orientation_error(rot, self._level_rot, self._err)
+        w = self._v[3:]
+        np.dot(rot.T, err, out=w)  # world -> hand axes
+        w *= self.level_gain
+        norm = math.sqrt(w.dot(w))
         if norm > 0.5:
             w *= 0.5 / norm
         self._v[:3] = (vx, vy, vz)
-        self._v[3:] = w
         self.robot.arm.set_twist(self._v, "hand")
 
     def _enter(self, phase: str) -> None:

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 #: Seconds per control tick: the Cartesian controllers run at this period over the joint servos,
 #: which MuJoCo runs at every physics step. The one default for robots, sessions and envs.
-CONTROL_PERIOD = 0.02
+CONTROL_PERIOD = 0.04
 
 
 @dataclass(frozen=True)
