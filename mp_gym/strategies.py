@@ -27,7 +27,7 @@ attempt, the box emptied), never to decide an approach.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -137,6 +137,7 @@ class Segment:
     yaw: float  # deg: roll that puts the opposition axis across the segment's narrow axis
     width: float  # extent (m) of its points along that opposition axis
     count: int
+    length: float = 0.0  # extent (m) across it, along the footprint's major axis
 
 
 def box_segments(
@@ -196,9 +197,12 @@ def box_segments(
         _, vecs = np.linalg.eigh(xy.T @ xy)
         minor = vecs[:, 0]
         yaw = _wrap_yaw(np.degrees(np.arctan2(minor[1], minor[0])))
-        along = xy @ minor
+        along, across = xy @ minor, xy @ vecs[:, 1]
         width = float(along.max() - along.min()) + cell / 2
-        found.append(Segment(group.mean(axis=0), float(group[:, 2].max()), yaw, width, len(index)))
+        length = float(across.max() - across.min()) + cell / 2
+        found.append(
+            Segment(group.mean(axis=0), float(group[:, 2].max()), yaw, width, len(index), length)
+        )
     return found
 
 
@@ -360,27 +364,54 @@ class BlindExploration(Strategy):
 
 
 class Vision(Strategy):
-    """The depth cloud segmented inside the box; a random object's centroid from the top."""
+    """The depth cloud segmented inside the box; a random object's centroid from the top.
+
+    Beyond the paper, it remembers where its grasps failed (what it sensed: not lifted): a
+    segment grasped in vain before is grasped differently next time, the hand turned 90 degrees
+    where the segment's length fits between the pads, else the grasp moved along its length
+    (``shift`` m, alternately either way), so that one bad grasp of an object is not repeated.
+    """
 
     name = "vision"
 
-    def __init__(self, rng, *, clearance: float = 0.015) -> None:
+    def __init__(self, rng, *, clearance: float = 0.015, shift: float = 0.025) -> None:
         super().__init__(rng)
         self.clearance = clearance
+        self.shift = shift
         self.last_segments: list[Segment] = []
+        self._failed: list[tuple[float, float]] = []  # segment centres (m) not lifted
+        self._centre = (0.0, 0.0)  # the segment of the last approach
 
     def next_approach(self, arm: Arm) -> Approach | None:
         from mp_gym.perception import point_cloud
 
         arm.view()
-        segments = box_segments(point_cloud(arm.u.robot), arm.u.world.box)
+        box = arm.u.world.box
+        segments = box_segments(point_cloud(arm.u.robot), box)
         self.last_segments = segments
         if not segments:
             return None
         chosen = segments[int(self.rng.integers(len(segments)))]
-        x, y = clear_of_walls(chosen, arm.u.world.box)
+        self._centre = (float(chosen.centroid[0]), float(chosen.centroid[1]))
+        misses = self._misses_near(self._centre)
+        if misses and misses % 2 == 1 and chosen.length < 2 * PAD_HALF_OPENING - 0.01:
+            chosen = replace(chosen, yaw=_wrap_yaw(chosen.yaw + 90.0), width=chosen.length)
+        elif misses:
+            a = np.radians(chosen.yaw + 90.0)  # along the length
+            k = (misses + 1) // 2
+            offset = (1 if k % 2 else -1) * min(self.shift * k, chosen.length / 4)
+            moved = chosen.centroid + offset * np.array([np.cos(a), np.sin(a), 0.0])
+            chosen = replace(chosen, centroid=moved)
+        x, y = clear_of_walls(chosen, box)
         z = chosen.top + FINGER_REACH + self.clearance
         return Approach((x, y, float(z)), chosen.yaw, source="cluster")
+
+    def _misses_near(self, xy, radius: float = 0.03) -> int:
+        return sum(np.hypot(xy[0] - fx, xy[1] - fy) < radius for fx, fy in self._failed)
+
+    def feedback(self, approach: Approach, outcome: Outcome) -> None:
+        if not outcome.lifted:
+            self._failed.append(self._centre)
 
 
 def clear_of_walls(segment: Segment, box) -> tuple[float, float]:

@@ -45,3 +45,26 @@ def test_short_run_returns_the_schema():
     assert vision["runs"] == 1 and vision["emptied"] in (0, 1)
     for mean_std in vision["attempts_by_remaining"].values():
         assert len(mean_std) == 2 and np.isfinite(mean_std).all()
+
+
+def test_vision_does_not_repeat_a_failed_grasp():
+    """After a grasp that did not lift, the same object is approached differently: turned 90
+    degrees where its length fits between the pads, else moved along its length."""
+    from mp_gym.strategies import Outcome, Vision
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("juice_box",))
+    env.reset(seed=0)
+    arm = Arm(env)
+    vision = Vision(np.random.default_rng(0))
+    first = vision.next_approach(arm)
+    (segment,) = vision.last_segments
+    assert segment.length < 0.086  # 64 mm long (its sides seen too): it fits turned
+    vision.feedback(first, Outcome(touched=True, lifted=False))
+    turned = vision.next_approach(arm)
+    assert abs(((turned.yaw - first.yaw) % 180.0) - 90.0) < 10.0  # each view's noise: a few deg
+    vision.feedback(turned, Outcome(touched=True, lifted=False))
+    moved = vision.next_approach(arm)
+    assert min((moved.yaw - first.yaw) % 180.0, (first.yaw - moved.yaw) % 180.0) < 10.0
+    shift = np.hypot(moved.position[0] - first.position[0], moved.position[1] - first.position[1])
+    assert shift > 0.01
+    env.close()
