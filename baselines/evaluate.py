@@ -286,8 +286,10 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
 
 def merge(results: Path, entry: dict) -> None:
     data = json.loads(results.read_text()) if results.exists() else {"runs": []}
-    key = (entry["env"], entry["algo"], entry["seed"])
-    data["runs"] = [r for r in data["runs"] if (r["env"], r["algo"], r["seed"]) != key]
+    def key(r):  # a run cloned from the planner first is another run than one from scratch
+        return (r["env"], r["algo"], r["seed"], bool(r.get("behaviour_cloning")))
+
+    data["runs"] = [r for r in data["runs"] if key(r) != key(entry)]
     data["runs"].append(entry)
     data["runs"].sort(key=lambda r: (r["env"], r["algo"], r["seed"]))
     results.parent.mkdir(parents=True, exist_ok=True)
@@ -343,6 +345,7 @@ def main(argv=None) -> dict | None:
         "stopped_by_wall_budget": run.get("stopped_by_wall_budget"),
         "hyperparameters": run.get("hyperparameters"),
         "trained_on_code_hash": run.get("code_hash"),
+        "behaviour_cloning": run.get("behaviour_cloning"),
         "eval": ev,
         "eval_wall_s": round(time.time() - t0, 1),
         "eval_deterministic": not args.stochastic,
