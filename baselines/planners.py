@@ -6,10 +6,8 @@ what a real system has: the task's vision estimate (``info["approach"]``), the d
 
 * :class:`GraspPlanner` (GraspRobustness): move to the estimated approach (its tilt recovered from
   the estimated direction, its yaw), grasp, transport 15 cm up.
-* :class:`VisionBoxPlanner` (BoxEmpty, the paper's vision strategy of Sec. 5.2): segment the box's
-  point cloud into clusters, take the highest cluster (clutter is unstacked from the top), move
-  above it, descend guarded, grasp, lift, carry over the tray, place guarded, release; a failed
-  grasp is released and retried with the hand turned 90 degrees, then the next cluster.
+* :class:`VisionBoxPlanner` (BoxEmpty): the experiments' vision strategy of Sec. 5.2
+  (:class:`mp_gym.strategies.Vision`) and their pick and place loop, one primitive per step.
 
 A planner is ``reset(env, info)`` then ``act(env, obs, info) -> dict`` once per step.
 """
@@ -85,116 +83,58 @@ class GraspPlanner:
 
 
 class VisionBoxPlanner:
-    """BoxEmpty with the depth camera: one pick and place per detected cluster, highest first."""
-
-    def __init__(
-        self,
-        *,
-        approach_height: float = 0.05,
-        above: float = 0.12,
-        carry_height: float = 0.28,
-        slots=(-0.06, 0.0, 0.06),
-        max_height: float = 0.22,
-        look=(-0.2, -0.19, 0.3),
-    ) -> None:
-        self.max_height = max_height
-        self.look = np.asarray(look, dtype=float)
-        self.approach_height = approach_height
-        self.above = above
-        self.carry_height = carry_height
-        self.slots = slots
+    """BoxEmpty with the depth camera: the experiments' vision strategy
+    (:class:`mp_gym.strategies.Vision`) one primitive per step: from the view pose, segment the
+    box's cloud and choose a segment (it remembers failed grasps), then the pick and place of
+    :func:`mp_gym.strategies.attempt`: above the segment, down guarded, grasp, lift; if held,
+    carry to the tray, place, release; else release; back up."""
 
     def reset(self, env, info) -> None:
-        self.queue: list[dict] = []
-        self.phase = "perceive"
-        self.tries = 0  # grasp attempts on the current cluster
-        self.placed = 0
-        self.grasp_z = 0.0
-        self.target = None
+        from mp_gym.strategies import Vision
 
-    # -- perception ------------------------------------------------------------------------------
-
-    def perceive(self, env):
-        """The highest object's top in the box: the clusters of the point cloud's top 1.5 cm
-        layer (the highest first), or ``None`` when the box looks empty."""
-        from mp_gym.perception import clusters, point_cloud
-
-        u = env.unwrapped
-        box = u.world.box
-        margin = 0.006
-        lo = np.array([box.lower[0] + margin, box.lower[1] + margin, box.lower[2] + 0.006])
-        hi = np.array([box.upper[0] - margin, box.upper[1] - margin, self.max_height])
-        points = point_cloud(u.robot)
-        points = points[np.all((points >= lo) & (points <= hi), axis=1)]
-        found = clusters(points, lower=lo, upper=hi, min_points=12)
-        if not found:
-            return None
-        top = max(c.top for c in found)
-        layer = clusters(points, lower=(lo[0], lo[1], top - 0.015), upper=hi, min_points=4)
-        return max(layer or found, key=lambda c: (c.top, c.count))
-
-    # -- the plan ----------------------------------------------------------------------------------
-
-    def _pick(self, env, cluster) -> list[dict]:
-        c = cluster.centroid
-        yaw = 90.0 if self.tries % 2 else 0.0
-        grasp = np.array([c[0], c[1], cluster.top + self.approach_height])
-        self.grasp_z = float(grasp[2])
-        self.target = grasp
-        return [
-            _action(MOVE, grasp + [0, 0, self.above], preshape=OPEN, yaw=yaw),
-            _action(MOVE, grasp, movement=GUARDED, preshape=CYLINDRICAL, yaw=yaw),
-            _action(GRASP, preshape=CYLINDRICAL),
-        ]
-
-    def _deliver(self, env) -> list[dict]:
-        u = env.unwrapped
-        tray = u.world.tray
-        x = self.slots[self.placed % len(self.slots)]
-        spot = np.array([tray.centre[0] + x, tray.centre[1], 0.0])
-        # the object's bottom hung (grasp_z - box floor) below the hand; put it 1 cm over the tray
-        drop = tray.lower[2] + (self.grasp_z - u.world.box.lower[2]) + 0.01
-        lift = self.target.copy()
-        lift[2] = self.carry_height
-        return [
-            _action(TRANSPORT, lift, movement=GUARDED),
-            _action(TRANSPORT, spot + [0, 0, self.carry_height], movement=FREE),
-            _action(PLACE, spot + [0, 0, drop], movement=GUARDED),
-            _action(RELEASE),
-        ]
+        self.vision = Vision(np.random.default_rng(0))
+        self.queue: list[tuple[dict, str]] = []
+        self.approach = None
+        self.after_lift = False
 
     def act(self, env, obs, info) -> dict:
+        from mp_gym.strategies import TRANSIT_Z, TRAY_XY, VIEW_POSE, Outcome
+
         u = env.unwrapped
-        if self.phase == "delivering" and info.get("event") in ("hardware_failure", "grasp_lost"):
-            # the carried object is stuck or dropped: let go and look again
-            self.queue, self.phase = [], "perceive"
-            if u.factory.detector.stable():
-                return _action(RELEASE)
+        if self.after_lift:  # ``info`` is the lift's
+            self.after_lift = False
+            lifted = info.get("event") == "success" and "grasp_stable" in info.get("events", ())
+            self.vision.feedback(self.approach, Outcome(touched=True, lifted=lifted))
+            if lifted:
+                self.queue = [
+                    (_action(TRANSPORT, (*TRAY_XY, TRANSIT_Z), movement=FREE), ""),
+                    (_action(PLACE, (*TRAY_XY, 0.12), movement=GUARDED), ""),
+                ]
+            self.queue += [(_action(RELEASE), ""), ({}, "up")]
         if self.queue:
-            return self.queue.pop(0)
-        if self.phase == "grasping":  # the grasp just ran
-            if u.factory.detector.stable():
-                self.phase = "delivering"
-                self.tries = 0
-                self.placed += 1
-                self.queue = self._deliver(env)
-            else:
-                self.phase = "perceive"
-                self.tries += 1
-                lift = np.array(u.robot.arm.tcp_pose()[0])
-                lift[2] = self.carry_height
-                self.queue = [_action(RELEASE), _action(MOVE, lift, preshape=OPEN)]
-            return self.queue.pop(0)
-        # perceive (at the start, after a delivery or a failed grasp), the arm out of view
+            action, tag = self.queue.pop(0)
+            self.after_lift = tag == "lift"
+            if tag == "up":  # straight up from where the release left the hand
+                x, y = u.robot.arm.tcp_pose()[0][:2]
+                action = _action(MOVE, (x, y, TRANSIT_Z), preshape=CYLINDRICAL)
+            return action
+        view, yaw = VIEW_POSE
         tcp = np.asarray(u.robot.arm.tcp_pose()[0])
-        if np.linalg.norm(tcp - self.look) > 0.03:
-            return _action(MOVE, self.look, preshape=OPEN)
-        cluster = self.perceive(env)
-        if cluster is None:  # the box looks empty; stay (the env ends the episode when it is)
-            return _action(MOVE, self.look + [0.0, 0.0, 0.01], preshape=OPEN)
-        self.phase = "grasping"
-        self.queue = self._pick(env, cluster)
-        return self.queue.pop(0)
+        if np.linalg.norm(tcp - np.asarray(view)) > 0.03:
+            return _action(MOVE, view, preshape=CYLINDRICAL, yaw=yaw)
+        from mp_gym.perception import point_cloud
+
+        self.approach = self.vision.choose(point_cloud(u.robot), u.world.box)
+        if self.approach is None:  # the box looks empty; stay (the env ends when it is)
+            return _action(MOVE, np.asarray(view) + [0.0, 0.0, 0.01], preshape=CYLINDRICAL, yaw=yaw)
+        x, y, z = self.approach.position
+        yaw = self.approach.yaw
+        self.queue = [
+            (_action(MOVE, (x, y, z), movement=GUARDED, preshape=CYLINDRICAL, yaw=yaw), ""),
+            (_action(GRASP, preshape=CYLINDRICAL), ""),
+            (_action(TRANSPORT, (x, y, TRANSIT_Z), movement=GUARDED), "lift"),
+        ]
+        return _action(MOVE, (x, y, max(z, TRANSIT_Z)), preshape=CYLINDRICAL, yaw=yaw)
 
 
 def planner_for(env_id: str):

@@ -386,8 +386,11 @@ class Vision(Strategy):
         from mp_gym.perception import point_cloud
 
         arm.view()
-        box = arm.u.world.box
-        segments = box_segments(point_cloud(arm.u.robot), box)
+        return self.choose(point_cloud(arm.u.robot), arm.u.world.box)
+
+    def choose(self, points: np.ndarray, box) -> Approach | None:
+        """The approach from a depth cloud taken at the view pose (None: no segment left)."""
+        segments = box_segments(points, box)
         self.last_segments = segments
         if not segments:
             return None

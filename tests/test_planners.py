@@ -1,0 +1,39 @@
+"""The scripted planners of baselines/ (the learners' reference) do their tasks step by step."""
+
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+
+import mp_gym  # noqa: F401  (registers the envs)
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "baselines"))
+
+
+def _run(env, planner, steps: int) -> dict:
+    obs, info = env.reset(seed=0)
+    planner.reset(env, info)
+    for _ in range(steps):
+        obs, _, terminated, truncated, info = env.step(planner.act(env, obs, info))
+        if terminated or truncated:
+            break
+    return info
+
+
+def test_vision_box_planner_takes_a_can_out_of_the_box():
+    from planners import VisionBoxPlanner
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",))
+    info = _run(env, VisionBoxPlanner(), 30)
+    assert info["in_box"] == 0  # the episode ends as the can leaves the box, held over the tray
+    assert env.unwrapped.factory.detector.stable()
+    env.close()
+
+
+def test_grasp_planner_lifts_the_can():
+    from planners import GraspPlanner
+
+    env = gym.make("GraspRobustness-Tombatossals-v0", object="can")
+    info = _run(env, GraspPlanner(), 4)
+    assert info["is_success"]
+    env.close()
