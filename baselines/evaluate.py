@@ -239,7 +239,12 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    def run_name(run: dict) -> str:
+        return run["algo"] + ("+bc" if run.get("behaviour_cloning") else "")
+
     runs = [(d, json.loads((d / "run.json").read_text())) for d in run_dirs]
+    # the evaluations of these runs only (learning.json also holds other runs)
+    plotted = {(r["env"], run_name(r), r["timesteps"]) for _, r in runs}
     envs = sorted({r["env"] for _, r in runs})
     known = json.loads(results.read_text())["runs"] if results and results.exists() else []
     fig, axes = plt.subplots(1, len(envs), figsize=(6 * len(envs), 4), squeeze=False)
@@ -254,18 +259,20 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
             y = ep["removed"] if box else ep["success"]
             window = max(1, min(100, len(y) // 5))
             smooth = np.convolve(y, np.ones(window) / window, mode="valid")
-            label = f"{run['algo']} (training episodes, window {window})"
+            label = f"{run_name(run)} (training episodes, window {window})"
             ax.plot(ep["timesteps"][window - 1 :], smooth, label=label)
         refs = False
         for entry in known:
-            if entry["env"] != env_id:
+            if (entry["env"], run_name(entry), entry["timesteps"]) not in plotted or entry[
+                "env"
+            ] != env_id:
                 continue
             evals = entry.get("eval", {})
             key = "mean_removed" if box else "success_rate"
             for name in ("trained", "trained_stochastic"):
                 if name in evals:
                     marker = "o" if name == "trained" else "x"
-                    label = f"{entry['algo']} eval, {'mean' if marker == 'o' else 'sampled'}"
+                    label = f"{run_name(entry)} eval, {'mean' if marker == 'o' else 'sampled'}"
                     ax.scatter([entry["timesteps"]], [evals[name][key]], marker=marker, label=label)
             for name, style in (("random", ":"), ("scripted", "--")):
                 if name in evals and not refs:
@@ -286,6 +293,7 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
 
 def merge(results: Path, entry: dict) -> None:
     data = json.loads(results.read_text()) if results.exists() else {"runs": []}
+
     def key(r):  # a run cloned from the planner first is another run than one from scratch
         return (r["env"], r["algo"], r["seed"], bool(r.get("behaviour_cloning")))
 
