@@ -20,11 +20,7 @@ from mp_gym.envs.spaces import MAX_TILT_DEG, MAX_YAW_DEG, to_normalised
 from mp_gym.vocabulary import Movement, Preshape, Primitive
 
 _P = list(Primitive)
-MOVE, TRANSPORT, PLACE = (
-    _P.index(Primitive.MOVE),
-    _P.index(Primitive.TRANSPORT),
-    _P.index(Primitive.PLACE),
-)
+MOVE, TRANSPORT = _P.index(Primitive.MOVE), _P.index(Primitive.TRANSPORT)
 GRASP, RELEASE = _P.index(Primitive.GRASP), _P.index(Primitive.RELEASE)
 FREE, GUARDED = list(Movement).index(Movement.FREE), list(Movement).index(Movement.GUARDED)
 OPEN, CYLINDRICAL = list(Preshape).index(Preshape.OPEN), list(Preshape).index(Preshape.CYLINDRICAL)
@@ -98,26 +94,31 @@ class VisionBoxPlanner:
         self.after_lift = False
 
     def act(self, env, obs, info) -> dict:
-        from mp_gym.strategies import TRANSIT_Z, TRAY_XY, VIEW_POSE, Outcome
+        from mp_gym.strategies import (
+            DELIVER,
+            TRANSIT_Z,
+            VIEW_POSE,
+            Outcome,
+            env_action,
+            lift,
+            lifted_by,
+            reach_and_grasp,
+        )
 
         u = env.unwrapped
         if self.after_lift:  # ``info`` is the lift's
             self.after_lift = False
-            lifted = info.get("event") == "success" and "grasp_stable" in info.get("events", ())
+            lifted = lifted_by(info)
             self.vision.feedback(self.approach, Outcome(touched=True, lifted=lifted))
-            if lifted:
-                self.queue = [
-                    (_action(TRANSPORT, (*TRAY_XY, TRANSIT_Z), movement=FREE), ""),
-                    (_action(PLACE, (*TRAY_XY, 0.12), movement=GUARDED), ""),
-                ]
-            self.queue += [(_action(RELEASE), ""), ({}, "up")]
+            self.queue = [(dict(a), "") for a in DELIVER] if lifted else []
+            self.queue += [({"primitive": RELEASE}, ""), ({}, "up")]
         if self.queue:
             action, tag = self.queue.pop(0)
             self.after_lift = tag == "lift"
             if tag == "up":  # straight up from where the release left the hand
                 x, y = u.robot.arm.tcp_pose()[0][:2]
-                action = _action(MOVE, (x, y, TRANSIT_Z), preshape=CYLINDRICAL)
-            return action
+                action = {"primitive": MOVE, "position": (x, y, TRANSIT_Z), "preshape": CYLINDRICAL}
+            return env_action(**action)
         view, yaw = VIEW_POSE
         tcp = np.asarray(u.robot.arm.tcp_pose()[0])
         if np.linalg.norm(tcp - np.asarray(view)) > 0.03:
@@ -127,14 +128,10 @@ class VisionBoxPlanner:
         self.approach = self.vision.choose(point_cloud(u.robot), u.world.box)
         if self.approach is None:  # the box looks empty; stay (the env ends when it is)
             return _action(MOVE, np.asarray(view) + [0.0, 0.0, 0.01], preshape=CYLINDRICAL, yaw=yaw)
-        x, y, z = self.approach.position
-        yaw = self.approach.yaw
-        self.queue = [
-            (_action(MOVE, (x, y, z), movement=GUARDED, preshape=CYLINDRICAL, yaw=yaw), ""),
-            (_action(GRASP, preshape=CYLINDRICAL), ""),
-            (_action(TRANSPORT, (x, y, TRANSIT_Z), movement=GUARDED), "lift"),
-        ]
-        return _action(MOVE, (x, y, max(z, TRANSIT_Z)), preshape=CYLINDRICAL, yaw=yaw)
+        x, y, _ = self.approach.position
+        first, *rest = reach_and_grasp(self.approach)
+        self.queue = [(a, "") for a in rest] + [(lift(x, y), "lift")]
+        return env_action(**first)
 
 
 def planner_for(env_id: str):

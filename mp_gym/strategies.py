@@ -81,6 +81,44 @@ class Outcome:
 # -- the robot's moves with env primitives -----------------------------------------------------
 
 
+def env_action(**action) -> dict:
+    """The env's Dict action from one given in metres (``position``) and degrees (``yaw``)."""
+    if "position" in action:
+        action["position"] = to_normalised(np.asarray(action["position"], dtype=float))
+    if "yaw" in action:
+        action["yaw"] = np.array([np.clip(action["yaw"] / MAX_YAW_DEG, -1, 1)], np.float32)
+    return action
+
+
+def reach_and_grasp(approach: Approach) -> list[dict]:
+    """An "above" approach's primitives (metres, degrees): over it at the transit height, down
+    guarded, grasp."""
+    x, y, z = approach.position
+    over = {"primitive": MOVE, "movement": FREE, "preshape": CYLINDRICAL, "yaw": approach.yaw}
+    return [
+        {**over, "position": (x, y, max(z, TRANSIT_Z))},
+        {**over, "position": (x, y, z), "movement": GUARDED},
+        {"primitive": GRASP, "preshape": CYLINDRICAL},
+    ]
+
+
+def lift(x: float, y: float) -> dict:
+    """Up to the transit height, guarded: held after it means lifted."""
+    return {"primitive": TRANSPORT, "position": (x, y, TRANSIT_Z), "movement": GUARDED}
+
+
+#: Carry a held object over the tray and put it down until contact (then release).
+DELIVER = (
+    {"primitive": TRANSPORT, "position": (*TRAY_XY, TRANSIT_Z), "movement": FREE},
+    {"primitive": PLACE, "position": (*TRAY_XY, 0.12), "movement": GUARDED},
+)
+
+
+def lifted_by(info: dict) -> bool:
+    """Whether the lift's step ended held: success with the grasp stable."""
+    return info.get("event") == "success" and "grasp_stable" in info.get("events", ())
+
+
 class Arm:
     """The env primitives of Fig. 14 for one env (``env.unwrapped`` of BoxEmpty)."""
 
@@ -90,12 +128,8 @@ class Arm:
         self.steps = 0
 
     def step(self, **action) -> dict:
-        if "position" in action:
-            action["position"] = to_normalised(np.asarray(action["position"], dtype=float))
-        if "yaw" in action:
-            action["yaw"] = np.array([np.clip(action["yaw"] / MAX_YAW_DEG, -1, 1)], np.float32)
         self.steps += 1
-        _, _, _, _, info = self.env.step(action)
+        _, _, _, _, info = self.env.step(env_action(**action))
         return info
 
     def tcp(self) -> np.ndarray:
@@ -446,24 +480,25 @@ STRATEGIES = {cls.name: cls for cls in (RandomBlind, BlindExploration, Vision)}
 
 def attempt(arm: Arm, approach: Approach) -> Outcome:
     """Approach, grasp, lift; if held, carry to the tray, place and release; else open."""
-    x, y, z = approach.position
+    x, y, _ = approach.position
     yaw = approach.yaw
     floor = arm.u.world.box.lower[2]
     contact = None
     if approach.mode == "descend":
         arm.move((x, y, TRANSIT_Z), yaw)
         contact = arm.descend_until_contact((x, y), floor)
-    elif approach.mode == "above":
-        arm.move((x, y, max(z, TRANSIT_Z)), yaw)
-        arm.move((x, y, z), yaw, movement=GUARDED)
-    info = arm.step(primitive=GRASP, preshape=CYLINDRICAL)
+    steps = reach_and_grasp(approach)
+    if approach.mode == "above":
+        for action in steps[:-1]:
+            arm.step(**action)
+    info = arm.step(**steps[-1])
     touched = arm.u.robot.hand.aperture() > 0.012 or "grasp_stable" in info["events"]
-    info = arm.step(primitive=TRANSPORT, position=(x, y, TRANSIT_Z), movement=GUARDED)
-    lifted = info["event"] == "success" and "grasp_stable" in info["events"]
+    info = arm.step(**lift(x, y))
+    lifted = lifted_by(info)
     events = list(info["events"])
     if lifted:
-        arm.step(primitive=TRANSPORT, position=(*TRAY_XY, TRANSIT_Z), movement=FREE)
-        arm.step(primitive=PLACE, position=(*TRAY_XY, 0.12), movement=GUARDED)
+        for action in DELIVER:
+            arm.step(**action)
     arm.open_and_retreat()
     arm.move((*arm.tcp()[:2], TRANSIT_Z))
     return Outcome(touched=bool(touched), lifted=bool(lifted), contact_z=contact, events=events)
