@@ -132,3 +132,28 @@ def test_same_pick_and_place_file_succeeds_on_both_robots():
         trace = run_asm(asm_dir() / "pick_and_place.xml", robot, seed=0, on_tick=on_tick)
         assert trace.outcome == "success"
         assert np.linalg.norm(last["pos"][:2] - (0.0, 0.14)) < 0.04, (robot, last["pos"])
+
+
+PRESS_THEN_LIFT = """<statemachine name="press_then_lift">
+  <state name="above" type="move"><path><position>0.05 0.0 0.15</position></path>
+    <movement>free</movement><hand_shape>open</hand_shape></state>
+  <state name="into_table" type="move"><path><position>0.05 0.0 -0.05</position></path>
+    <movement>guarded</movement></state>
+  <state name="lift" type="transport"><path><position>0.05 0.0 0.20</position></path>
+    <movement>guarded</movement></state>
+  <state name="ok" type="success"/><state name="fail" type="failure"/>
+  <transition origin="above" destination="into_table"><success/></transition>
+  <transition origin="into_table" destination="lift"><hardware_failure/></transition>
+  <transition origin="lift" destination="ok"><success/></transition>
+  <transition origin="lift" destination="fail"><hardware_failure/></transition>
+</statemachine>"""
+
+
+def test_lifting_off_a_press_is_not_a_collision():
+    """A guarded move into the table stops at the safety force (a collision); the motion that
+    follows starts with that press on the wrist and eases it off: the tared force change is as
+    large as a collision's, but the contact force falls, so the lift runs to its target."""
+    trace = run_asm(load_asm(PRESS_THEN_LIFT), "tombatossals", seed=0)
+    steps = {s.state: s for s in trace.steps}
+    assert "collision" in steps["into_table"].detail
+    assert trace.outcome == "success", [(s.state, s.event, s.detail) for s in trace.steps]

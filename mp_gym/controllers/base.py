@@ -152,6 +152,12 @@ class ForceWatch:
         f = self.read()[:3]
         return math.sqrt(f.dot(f))
 
+    def pressing_harder(self) -> bool:
+        """Whether the contact force now exceeds the one at the tare: a change that only eases a
+        press the motion began with (leaving a support the hand was pushed onto) is not."""
+        f, t = self.value[:3], self.tare[:3]
+        return bool(f.dot(f) + 2.0 * f.dot(t) > 0.0)  # |f + t| > |t|: f = reading - tare
+
 
 class ArmEffortWatch:
     """The external force on the hand estimated from the arm's own servos (proprioception).

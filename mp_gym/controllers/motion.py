@@ -119,12 +119,14 @@ class Transport(Controller):
             if self.stop_on_contact:
                 self.phase = "contact"
                 self.finish()
-            else:
+                return
+            if self.force.pressing_harder():
                 self.give_up(
                     f"collision: wrist force {self.force.force():.1f} N >= "
                     f"{self.force_threshold:g} N"
                 )
-            return
+                return
+            # else the press the motion began with is easing off: no collision
         target = self.waypoints[self._index]
         last = self._index == len(self.waypoints) - 1
         # Acceleration bound: the speed limit ramps up from rest.
