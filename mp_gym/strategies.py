@@ -15,10 +15,15 @@ is reached, and counts the attempts per object removed.
   pose is known: a contact above the bottom is an object, and the approach is generated over the
   contact (the tactile centroid of the touching finger, or the palm). On the bottom, the hand
   moves along the bottom with its fingers (the robust grasp's sliding close) until the tactile
-  sensors feel an object. The task ends after a whole pass over the box finds nothing.
+  sensors feel an object. The task ends after a whole pass over the box finds nothing: no grasp
+  whose grasping pads met anything but the known bottom and walls (:data:`BOX_TOUCH`). The
+  raster keeps the open fingers' outer faces inside the walls.
 - :class:`Vision`: the head depth camera's cloud, a pass-through filter on the box bounds, the
   background (box floor and walls) removed, clusters; the centroid of a random cluster approached
   from the top, the hand's roll across the cluster's narrow axis. Ends when no cluster is left.
+  Beyond the paper, the random cluster is drawn among those the open hand can grasp with its
+  fingers inside the walls (any cluster when none can), so an object lying against a wall waits
+  until the others are out or it has moved.
 
 Ground truth in the loop (:func:`empty_box`) is read for the record only (objects remaining per
 attempt, the box emptied), never to decide an approach.
@@ -47,6 +52,8 @@ VIEW_POSE = ((-0.22, -0.18, TRANSIT_Z), -45.0)
 #: fingers) and the half opening between the pads, from the Tombatossals model.
 HAND_HALF_SPAN = 0.07
 PAD_HALF_OPENING = 0.048
+#: A grasping-pad contact this far (m) from the known box bottom and walls is an object.
+BOX_TOUCH = 0.012
 #: Above the tray's centre; placed until contact, then released.
 TRAY_XY = (0.0, 0.14)
 
@@ -72,7 +79,7 @@ class Approach:
 class Outcome:
     """What the robot senses of an attempt (no ground truth)."""
 
-    touched: bool  # the fingers closed on something (proprioception: aperture)
+    touched: bool  # the fingers closed on something (tactile: a grasping pad's contact)
     lifted: bool  # held stable after the lift (tactile and finger joints)
     contact_z: float | None = None  # tool centre point height of the descent's contact
     events: list[str] = field(default_factory=list)
@@ -280,12 +287,23 @@ class RandomBlind(Strategy):
 class BlindExploration(Strategy):
     """A raster of moves down to contact over the known box (Fig. 16(a)); an object contact gives
     the approach, a bottom contact starts a move along the bottom (the fingers' sliding close)
-    until a tactile contact. Ends after a whole pass finds nothing.
+    until a tactile contact. Ends after a whole pass finds nothing: no probe lands on an object
+    and no sweep's grasping pads meet one.
+
+    Retries over one contact turn the hand's roll by 90 degrees each time (an object too wide
+    between the pads one way is grasped across the other). Touches that never lead to a lift
+    stop counting as findings after ``give_up`` in a row: the strategy then takes what it keeps
+    touching for the box, so a run ends rather than grasping at the same spot for ever.
 
     Args:
         spacing: metres between the raster's probes.
         retries: approaches over one contact location before the raster moves on.
-        bottom_tolerance: a contact this far (m) above the known bottom is an object.
+        bottom_tolerance: a contact this far (m) above the known bottom is an object (bottom
+            contacts read within 1 mm; an 18 mm marker rolling under the probe 6-12 mm).
+        sweep_bottom: on a bottom contact, sweep the fingers along the bottom (False: probe
+            only, the next probe follows).
+        give_up: fruitless touches in a row (touched, not lifted) after which touches no longer
+            keep the exploration going.
     """
 
     name = "blind_exploration"
@@ -296,31 +314,38 @@ class BlindExploration(Strategy):
         *,
         spacing: float = 0.04,
         retries: int = 3,
-        bottom_tolerance: float = 0.012,
+        bottom_tolerance: float = 0.005,
         yaw: float = 0.0,
+        sweep_bottom: bool = True,
+        give_up: int = 40,
     ) -> None:
         super().__init__(rng)
         self.spacing = spacing
         self.retries = retries
         self.bottom_tolerance = bottom_tolerance
         self.yaw = yaw
+        self.sweep_bottom = sweep_bottom
+        self.give_up = give_up
         self._grid: list[tuple[float, float]] = []
         self._index = 0
         self._empty_probes = 0
-        self._pending: Approach | None = None
+        self._fruitless = 0
         self._here = 0
         self._tries: dict[int, int] = {}
 
-    def _raster(self, box) -> list[tuple[float, float]]:
-        # the open hand's footprint (fingers +-7 cm along its x, +-3.5 cm across) kept inside
-        # the known walls, so the fingertips land on the bottom, not on a wall
-        half = (
-            np.array([HAND_HALF_SPAN, 0.035])
-            if abs(self.yaw) < 45
-            else np.array([0.035, HAND_HALF_SPAN])
+    def _bounds(self, box, yaw: float) -> tuple[np.ndarray, np.ndarray]:
+        """Where the tool centre point may be with roll ``yaw`` so that the open hand's
+        footprint (fingers +-7 cm along its x, +-3.5 cm across) stays inside the known walls
+        and the fingertips land on the bottom, not on a wall."""
+        along_x = abs(_wrap_yaw(yaw)) < 45
+        half = np.array([HAND_HALF_SPAN, 0.035] if along_x else [0.035, HAND_HALF_SPAN])
+        return (
+            np.asarray(box.lower[:2]) + half + 0.004,
+            np.asarray(box.upper[:2]) - half - 0.004,
         )
-        lo = np.asarray(box.lower[:2]) + half - 0.01
-        hi = np.asarray(box.upper[:2]) - half + 0.01
+
+    def _raster(self, box) -> list[tuple[float, float]]:
+        lo, hi = self._bounds(box, self.yaw)
         xs = np.linspace(lo[0], hi[0], max(2, int(np.ceil((hi[0] - lo[0]) / self.spacing)) + 1))
         ys = np.linspace(lo[1], hi[1], max(2, int(np.ceil((hi[1] - lo[1]) / self.spacing)) + 1))
         grid = []
@@ -329,13 +354,15 @@ class BlindExploration(Strategy):
                 grid.append((float(x), float(y)))
         return grid
 
+    def restart(self) -> None:
+        """Begin a new whole pass (a caller found an object by other means)."""
+        self._empty_probes = 0
+        self._fruitless = 0
+
     def next_approach(self, arm: Arm) -> Approach | None:
         box = arm.u.world.box
         if not self._grid:
             self._grid = self._raster(box)
-        if self._pending is not None:
-            approach, self._pending = self._pending, None
-            return approach
         floor = box.lower[2]
         bottom_tcp = floor + FINGER_REACH
         while self._empty_probes < len(self._grid):
@@ -352,18 +379,24 @@ class BlindExploration(Strategy):
             on_wall = not box.contains((cx, cy, 0.0), margin=-0.002, xy_only=True)
             if z > bottom_tcp + self.bottom_tolerance and not on_wall:
                 # proprioception: above the known bottom and inside the known walls, an
-                # object. Approach over the contact.
-                # centred over the contact, as far as the open fingers stay off the walls
-                gx, gy = np.array(self._grid).T
-                cx = float(np.clip(cx, gx.min(), gx.max()))
-                cy = float(np.clip(cy, gy.min(), gy.max()))
+                # object: approach over the contact, as far as the open fingers stay off the
+                # walls, the roll turned on each retry here
+                if self._fruitless < self.give_up:
+                    self._empty_probes = 0
+                else:
+                    self._empty_probes += 1
+                yaw = _wrap_yaw(self.yaw + 90.0 * (self._tries.get(self._here, 0) % 2))
+                lo, hi = self._bounds(box, yaw)
+                cx = float(np.clip(cx, lo[0], hi[0]))
+                cy = float(np.clip(cy, lo[1], hi[1]))
                 arm.move((x, y, z + 0.03), movement=GUARDED)
-                return Approach((cx, cy, z + 0.03), self.yaw, source="object_contact")
-            if on_wall:  # the box itself: next probe
+                return Approach((cx, cy, z + 0.03), yaw, source="object_contact")
+            if on_wall or not self.sweep_bottom:  # the box itself: next probe
                 arm.move((x, y, TRANSIT_Z), self.yaw)
                 self._empty_probes += 1
                 continue
             # the bottom: move along it with the fingers until a tactile contact (the grasp)
+            self._empty_probes += 1
             return Approach(
                 (x, y, z), self.yaw, mode="here", always_counts=False, source="bottom_sweep"
             )
@@ -381,19 +414,22 @@ class BlindExploration(Strategy):
         return float(pos[0]), float(pos[1])
 
     def feedback(self, approach: Approach, outcome: Outcome) -> None:
-        if outcome.touched or outcome.lifted:
-            self._empty_probes = 0
-        else:
-            self._empty_probes += 1
-            return
-        tries = self._tries.get(self._here, 0)
         if outcome.lifted:
+            self._fruitless = 0
+            self._empty_probes = 0
             self._tries[self._here] = 0
-        if not outcome.lifted and tries < self.retries:
+            return
+        if not (outcome.touched or approach.source == "object_contact"):
+            return  # a sweep that met nothing
+        self._fruitless += 1
+        if outcome.touched and self._fruitless < self.give_up:
+            self._empty_probes = 0  # the fingers met an object
+        tries = self._tries.get(self._here, 0)
+        if tries < self.retries:
             # the object is still about here: probe this spot again before moving on
             self._tries[self._here] = tries + 1
             self._index = max(self._index - 1, 0)
-        elif not outcome.lifted:
+        else:
             self._tries[self._here] = 0
 
 
@@ -404,56 +440,107 @@ class Vision(Strategy):
     segment grasped in vain before is grasped differently next time, the hand turned 90 degrees
     where the segment's length fits between the pads, else the grasp moved along its length
     (``shift`` m, alternately either way), so that one bad grasp of an object is not repeated.
+
+    The head camera cannot see a low object lying against the near walls (an 18 mm marker
+    behind a 7 cm wall). So when the cloud shows no segment, the box is felt for what the
+    camera misses before it is called empty (``feel_hidden``): a probe-only pass of the blind
+    exploration's raster (moves down to contact), an object it touches grasped over the contact.
     """
 
     name = "vision"
 
-    def __init__(self, rng, *, clearance: float = 0.015, shift: float = 0.025) -> None:
+    def __init__(
+        self, rng, *, clearance: float = 0.015, shift: float = 0.025, feel_hidden: bool = True
+    ) -> None:
         super().__init__(rng)
         self.clearance = clearance
         self.shift = shift
+        self.feel_hidden = feel_hidden
         self.last_segments: list[Segment] = []
         self._failed: list[tuple[float, float]] = []  # segment centres (m) not lifted
         self._centre = (0.0, 0.0)  # the segment of the last approach
+        self._touch: BlindExploration | None = None
+        self._feeling = False  # the last approach came from the touch pass
 
     def next_approach(self, arm: Arm) -> Approach | None:
         from mp_gym.perception import point_cloud
 
-        arm.view()
-        return self.choose(point_cloud(arm.u.robot), arm.u.world.box)
+        def look() -> Approach | None:
+            arm.view()
+            return self.choose(point_cloud(arm.u.robot), arm.u.world.box)
+
+        self._feeling = False
+        approach = look()
+        if approach is not None or not self.feel_hidden:
+            return approach
+        if self._touch is None:
+            self._touch = BlindExploration(self.rng, sweep_bottom=False)
+        approach = self._touch.next_approach(arm)
+        self._feeling = approach is not None
+        if approach is None:  # nothing felt; the probes may have moved an object into view
+            approach = look()
+            if approach is not None:
+                self._touch.restart()
+        return approach
 
     def choose(self, points: np.ndarray, box) -> Approach | None:
-        """The approach from a depth cloud taken at the view pose (None: no segment left)."""
+        """The approach from a depth cloud taken at the view pose (None: no segment left).
+        A random segment among those whose grasp keeps the open fingers inside the walls (any
+        segment when none does)."""
         segments = box_segments(points, box)
         self.last_segments = segments
         if not segments:
             return None
-        chosen = segments[int(self.rng.integers(len(segments)))]
-        self._centre = (float(chosen.centroid[0]), float(chosen.centroid[1]))
-        misses = self._misses_near(self._centre)
-        if misses and misses % 2 == 1 and chosen.length < 2 * PAD_HALF_OPENING - 0.01:
-            chosen = replace(chosen, yaw=_wrap_yaw(chosen.yaw + 90.0), width=chosen.length)
-        elif misses:
-            a = np.radians(chosen.yaw + 90.0)  # along the length
-            k = (misses + 1) // 2
-            offset = (1 if k % 2 else -1) * min(self.shift * k, chosen.length / 4)
-            moved = chosen.centroid + offset * np.array([np.cos(a), np.sin(a), 0.0])
-            chosen = replace(chosen, centroid=moved)
-        x, y = clear_of_walls(chosen, box)
+        grasps = [self._grasp_of(s, box) for s in segments]
+        pool = [g for g in grasps if g[3]] or grasps
+        centre, chosen, (x, y), _ = pool[int(self.rng.integers(len(pool)))]
+        self._centre = centre
         z = chosen.top + FINGER_REACH + self.clearance
         return Approach((x, y, float(z)), chosen.yaw, source="cluster")
+
+    def _grasp_of(self, segment: Segment, box):
+        """(segment centre, the segment as grasped, grasp centre xy, whether the open fingers
+        fit inside the walls): turned or moved along its length after misses there; turned
+        90 degrees when only that fits."""
+        centre = (float(segment.centroid[0]), float(segment.centroid[1]))
+        misses = self._misses_near(centre)
+        turnable = segment.length < 2 * PAD_HALF_OPENING - 0.01
+        chosen = segment
+        if misses and misses % 2 == 1 and turnable:
+            chosen = _turned(segment)
+        elif misses:
+            a = np.radians(segment.yaw + 90.0)  # along the length
+            k = (misses + 1) // 2
+            offset = (1 if k % 2 else -1) * min(self.shift * k, segment.length / 4)
+            moved = segment.centroid + offset * np.array([np.cos(a), np.sin(a), 0.0])
+            chosen = replace(segment, centroid=moved)
+        xy, fits = clear_of_walls(chosen, box)
+        if not fits and not misses and turnable:
+            turned = _turned(segment)
+            xy_t, fits_t = clear_of_walls(turned, box)
+            if fits_t:
+                chosen, xy, fits = turned, xy_t, True
+        return centre, chosen, xy, fits
 
     def _misses_near(self, xy, radius: float = 0.03) -> int:
         return sum(np.hypot(xy[0] - fx, xy[1] - fy) < radius for fx, fy in self._failed)
 
     def feedback(self, approach: Approach, outcome: Outcome) -> None:
-        if not outcome.lifted:
+        if self._feeling:
+            self._touch.feedback(approach, outcome)
+        elif not outcome.lifted:
             self._failed.append(self._centre)
 
 
-def clear_of_walls(segment: Segment, box) -> tuple[float, float]:
+def _turned(segment: Segment) -> Segment:
+    """The segment grasped across its length (the hand turned 90 degrees)."""
+    return replace(segment, yaw=_wrap_yaw(segment.yaw + 90.0), width=segment.length)
+
+
+def clear_of_walls(segment: Segment, box) -> tuple[tuple[float, float], bool]:
     """The grasp centre shifted along the opposition axis, away from a wall the open fingers
-    would land on, as far as the object stays between the pads."""
+    would land on, as far as the object stays between the pads; and whether that is enough
+    (both finger sides' outer faces inside the walls)."""
     c = np.asarray(segment.centroid[:2], dtype=float)
     a = np.radians(segment.yaw)
     axis = np.array([np.cos(a), np.sin(a)])
@@ -469,7 +556,7 @@ def clear_of_walls(segment: Segment, box) -> tuple[float, float]:
                 need = -over[k] / axis[k]  # metres along the axis that bring that face inside
                 shift = need if abs(need) > abs(shift) else shift
     c = c + float(np.clip(shift, -room, room)) * axis
-    return float(c[0]), float(c[1])
+    return (float(c[0]), float(c[1])), bool(abs(shift) <= room)
 
 
 STRATEGIES = {cls.name: cls for cls in (RandomBlind, BlindExploration, Vision)}
@@ -492,7 +579,18 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
         for action in steps[:-1]:
             arm.step(**action)
     info = arm.step(**steps[-1])
-    touched = arm.u.robot.hand.aperture() > 0.012 or "grasp_stable" in info["events"]
+    # tactile: held, or a grasping pad met something that is not the known box (the fingers'
+    # stop alone does not tell an object from fingers curled onto the bottom or a wall)
+    detector = arm.u.factory.detector
+    box = arm.u.world.box
+    touched = (
+        detector.stable()
+        or "grasp_stable" in info["events"]
+        or any(
+            c[2] > floor + BOX_TOUCH and box.contains(c, BOX_TOUCH, xy_only=True)
+            for c in detector.grip_contacts()
+        )
+    )
     info = arm.step(**lift(x, y))
     lifted = lifted_by(info)
     events = list(info["events"])

@@ -41,8 +41,16 @@ def test_short_run_returns_the_schema():
     summary = box_empty.summarize(results, 0)
     assert set(summary) >= {"strategies", "seed", "paper", "headline"}
     vision = summary["strategies"]["vision"]
-    assert set(vision) == {"runs", "emptied", "mean_attempts_per_object", "attempts_by_remaining"}
+    assert set(vision) == {
+        "runs",
+        "emptied",
+        "removed",
+        "in_tray",
+        "mean_attempts_per_object",
+        "attempts_by_remaining",
+    }
     assert vision["runs"] == 1 and vision["emptied"] in (0, 1)
+    assert 0 <= vision["in_tray"] <= vision["removed"] <= 1
     for mean_std in vision["attempts_by_remaining"].values():
         assert len(mean_std) == 2 and np.isfinite(mean_std).all()
 
@@ -67,4 +75,88 @@ def test_vision_does_not_repeat_a_failed_grasp():
     assert min((moved.yaw - first.yaw) % 180.0, (first.yaw - moved.yaw) % 180.0) < 10.0
     shift = np.hypot(moved.position[0] - first.position[0], moved.position[1] - first.position[1])
     assert shift > 0.01
+    env.close()
+
+
+def _slab(centre, half, z, step=0.004):
+    """Top-surface points (world) of an object: a flat rectangle at height ``z``."""
+    xs = np.arange(centre[0] - half[0], centre[0] + half[0] + 1e-9, step)
+    ys = np.arange(centre[1] - half[1], centre[1] + half[1] + 1e-9, step)
+    return np.array([(x, y, z) for x in xs for y in ys])
+
+
+def test_vision_prefers_a_segment_the_open_hand_fits():
+    """A long object lying along a wall, too close to it for the open fingers on its near side,
+    is left for later while another object can be grasped clear of the walls; alone, it is still
+    tried."""
+    from mp_gym.robot.world import Region
+    from mp_gym.strategies import HAND_HALF_SPAN, Vision, clear_of_walls
+
+    box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
+    by_wall = _slab((0.105, -0.09), (0.009, 0.06), 0.03)  # 18 mm x 12 cm, 16 mm from the wall
+    centre = _slab((-0.03, -0.09), (0.03, 0.02), 0.05)
+    (segment,) = box_segments(by_wall, box)
+    assert clear_of_walls(segment, box)[1] is False
+    for seed in range(12):
+        approach = Vision(np.random.default_rng(seed)).choose(np.vstack([by_wall, centre]), box)
+        x, y, _ = approach.position
+        assert np.hypot(x + 0.03, y + 0.09) < 0.02, (seed, approach)
+        a = np.radians(approach.yaw)
+        for sign in (1, -1):  # both finger sides' outer faces inside the walls
+            tip = np.array([x, y]) + sign * HAND_HALF_SPAN * np.array([np.cos(a), np.sin(a)])
+            assert box.contains((*tip, 0.05), xy_only=True)
+    alone = Vision(np.random.default_rng(0)).choose(by_wall, box)
+    assert alone is not None and abs(alone.position[0] - 0.105) < 0.05
+
+
+def test_closing_on_the_empty_bottom_is_not_touching_an_object():
+    """A bottom sweep where no object lies: the fingers curl onto the bottom and stop there,
+    which is no object (the blind exploration ends only when its probes touch nothing)."""
+    from mp_gym.strategies import FINGER_REACH, TRANSIT_Z, Approach, attempt
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    can = u.world.object_pose(u.data, u._object_names()[0])[0]
+    x = -0.05 if can[0] > 0 else 0.05  # the other half of the box
+    arm = Arm(env)
+    arm.move((x, -0.09, TRANSIT_Z), 0.0)
+    z = arm.descend_until_contact((x, -0.09), u.world.box.lower[2])
+    assert z is not None and z < u.world.box.lower[2] + FINGER_REACH + 0.012  # the bottom
+    outcome = attempt(arm, Approach((x, -0.09, z), 0.0, mode="here", always_counts=False))
+    assert not outcome.touched and not outcome.lifted
+    assert u.in_box()  # the can is still there
+    env.close()
+
+
+def test_vision_feels_for_what_the_camera_cannot_see():
+    """A marker lying against the wall nearest the head camera is hidden behind that wall: the
+    cloud shows no segment, and the vision strategy feels the box before calling it empty."""
+    import mujoco
+
+    from mp_gym.perception import point_cloud
+    from mp_gym.strategies import Vision
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("marker",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    info = u.world.object(u._object_names()[0])
+    box = u.world.box
+    lying = [box.lower[0] + 0.013, -0.09, box.lower[2] + 0.0095, np.sqrt(0.5), 0, 0, np.sqrt(0.5)]
+    u.data.qpos[info.qpos_adr : info.qpos_adr + 7] = lying  # along the -x wall, 13 mm from it
+    u.data.qvel[info.qvel_adr : info.qvel_adr + 6] = 0.0
+    mujoco.mj_forward(u.model, u.data)
+    for _ in range(250):
+        mujoco.mj_step(u.model, u.data)
+    arm = Arm(env)
+    arm.view()
+    assert box_segments(point_cloud(u.robot), box) == []  # the wall hides it
+    approach = Vision(np.random.default_rng(0), feel_hidden=False).next_approach(arm)
+    assert approach is None  # the camera alone would call the box empty
+    approach = Vision(np.random.default_rng(0)).next_approach(arm)
+    # the probes find it (or push it, rolling, into the camera's view)
+    marker = u.world.object_pose(u.data, info.name)[0]
+    assert approach is not None, "the box was called empty with the marker in it"
+    # over the 13 cm marker (its centre, or an end the probe touched)
+    assert np.hypot(*(np.asarray(approach.position[:2]) - marker[:2])) < 0.1
     env.close()

@@ -41,6 +41,32 @@ class GraspDetector:
         self._misses = 0
         self._tick_time = -1.0
         self._stable = False
+        # each finger's grasping-pad sensors among its touch sensors (the rest: fingertip pads)
+        self._grip_mask = {
+            f.name: np.array(
+                [not f.grasp_sensors or s in f.grasp_sensors for s in f.touch_sensors], dtype=bool
+            )
+            for f in robot.spec.fingers
+        }
+
+    def pads(self) -> dict[str, tuple[float, float]]:
+        """Finger -> (grasping-pad force, fingertip-pad force), N, from the tactile sensors."""
+        out = {}
+        for name, raw in self.robot.sensors.tactile_raw().items():
+            mask = self._grip_mask[name]
+            out[name] = (float(raw[mask].sum()), float(raw[~mask].sum()))
+        return out
+
+    def grip_contacts(self) -> list[np.ndarray]:
+        """World tactile centroids of the fingers whose grasping (inner) pads feel something:
+        where the closed fingers met an object, held or not (fingertips on a support do not
+        count)."""
+        tactile = self.robot.sensors.tactile()
+        return [
+            tactile[name][1]
+            for name, (grip, _) in self.pads().items()
+            if grip >= self.min_force and np.all(np.isfinite(tactile[name][1]))
+        ]
 
     def stable(self) -> bool:
         # Cached per control tick: several conditions may ask within one tick.
@@ -278,13 +304,6 @@ class RobustGrasp(_GraspBase):
         self._depth: float | None = None  # travel of the last contact, from the safe height
         self._on_support = False
         self._after = ""  # what the running servo phase leads to
-        # each finger's grasping-pad sensors among its touch sensors (the rest: fingertip pads)
-        self._grip_mask = {
-            f.name: np.array(
-                [not f.grasp_sensors or s in f.grasp_sensors for s in f.touch_sensors], dtype=bool
-            )
-            for f in robot.spec.fingers
-        }
         self._closing = False  # sliding grasp: the fingers were told to close
         self._closing_tick = 0  # the sliding grasp's tick when they were
         self._released = True  # regrasp: the hand has let go (opened) before moving off
@@ -292,14 +311,6 @@ class RobustGrasp(_GraspBase):
         self._depth0 = 0.0  # tcp travel (from the safe height) when the closing began
 
     # -- sensing ---------------------------------------------------------------------------------
-
-    def _pads(self) -> dict[str, tuple[float, float]]:
-        """Finger -> (grasping-pad force, fingertip-pad force), N, from the tactile sensors."""
-        out = {}
-        for name, raw in self.robot.sensors.tactile_raw().items():
-            mask = self._grip_mask[name]
-            out[name] = (float(raw[mask].sum()), float(raw[~mask].sum()))
-        return out
 
     def _sides(self, pads, which: int, threshold: float) -> list[bool]:
         """Per side of the opposition: does one of its fingers read ``threshold`` N on its
@@ -432,7 +443,7 @@ class RobustGrasp(_GraspBase):
 
     def _alignment(self) -> None:
         wrench = self.force.read()
-        pads = self._pads()
+        pads = self.detector.pads()
         grip = self._sides(pads, 0, self.contact_force)
         tips = self._sides(pads, 1, self.contact_force)
         travel = self.forward_travel()
@@ -559,7 +570,7 @@ class RobustGrasp(_GraspBase):
             self._check_fingers()
 
     def _check_fingers(self) -> None:
-        pads = self._pads()
+        pads = self.detector.pads()
         grip = self._sides(pads, 0, self.detector.min_force)
         held = all(grip) and self.robot.hand.aperture() > self.detector.min_aperture
         if held:

@@ -23,8 +23,11 @@ NAME = "box-empty"
 DEFAULT_TRIALS = 10  # runs per strategy (the paper: 10 x 3 = 30)
 STRATEGIES = ("random_blind", "blind_exploration", "vision")
 OBJECTS = 5
-MAX_ATTEMPTS = 150
-MAX_PRIMITIVES = 6000
+#: The paper's runs had no bound (a person watched until the box was empty; the random blind
+#: method's attempts on the last object had a standard deviation of 39): this bound only ends a
+#: run that cannot finish.
+MAX_ATTEMPTS = 300
+MAX_PRIMITIVES = 12000
 #: What the paper reports (Sec. 5.2, Fig. 17): all emptied 10 / 10; the figure's means are not
 #: given in the text, only the ranking and the random blind method's standard deviation with one
 #: object left.
@@ -98,6 +101,10 @@ def summarize(results: list[dict], seed: int) -> dict:
         strategies[name] = {
             "runs": len(runs),
             "emptied": sum(bool(r["emptied"]) for r in runs),
+            # of the objects out of the box, how many were placed in the tray (the rest were
+            # dropped on the way)
+            "removed": removed,
+            "in_tray": sum(r["delivered"] for r in runs),
             "mean_attempts_per_object": round(counted / removed, 3) if removed else float("nan"),
             "attempts_by_remaining": {
                 str(k): [
@@ -166,8 +173,8 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
         "",
         "| strategy | emptied | paper | attempts / object | "
         + " | ".join(f"{k} left (mean ± std)" for k in ("5", "4", "3", "2", "1"))
-        + " |",
-        "|---|---|---|---|" + "---|" * 5,
+        + " | removed: in the tray |",
+        "|---|---|---|---|" + "---|" * 6,
     ]
     for name, s in strategies.items():
         cells = []
@@ -178,7 +185,7 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
             f"| {name} | {s['emptied']}/{s['runs']} | {paper['emptied'][name]}/"
             f"{paper['runs_per_strategy']} | {s['mean_attempts_per_object']:.2f} | "
             + " | ".join(cells)
-            + " |"
+            + f" | {s.get('removed', '?')}: {s.get('in_tray', '?')} |"
         )
     lines += [
         "",
