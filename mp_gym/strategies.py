@@ -52,6 +52,10 @@ VIEW_POSE = ((-0.22, -0.18, TRANSIT_Z), -45.0)
 #: fingers) and the half opening between the pads, from the Tombatossals model.
 HAND_HALF_SPAN = 0.07
 PAD_HALF_OPENING = 0.048
+#: Half-width (m) of the open hand's footprint across the opposition axis.
+HAND_HALF_WIDTH = 0.035
+#: How far (m) inside the known walls the open fingers' outer faces are kept.
+WALL_CLEARANCE = 0.004
 #: A grasping-pad contact this far (m) from the known box bottom and walls is an object.
 BOX_TOUCH = 0.012
 #: Above the tray's centre; placed until contact, then released.
@@ -338,10 +342,12 @@ class BlindExploration(Strategy):
         footprint (fingers +-7 cm along its x, +-3.5 cm across) stays inside the known walls
         and the fingertips land on the bottom, not on a wall."""
         along_x = abs(_wrap_yaw(yaw)) < 45
-        half = np.array([HAND_HALF_SPAN, 0.035] if along_x else [0.035, HAND_HALF_SPAN])
+        half = np.array(
+            [HAND_HALF_SPAN, HAND_HALF_WIDTH] if along_x else [HAND_HALF_WIDTH, HAND_HALF_SPAN]
+        )
         return (
-            np.asarray(box.lower[:2]) + half + 0.004,
-            np.asarray(box.upper[:2]) - half - 0.004,
+            np.asarray(box.lower[:2]) + half + WALL_CLEARANCE,
+            np.asarray(box.upper[:2]) - half - WALL_CLEARANCE,
         )
 
     def _raster(self, box) -> list[tuple[float, float]]:
@@ -545,8 +551,8 @@ def clear_of_walls(segment: Segment, box) -> tuple[tuple[float, float], bool]:
     a = np.radians(segment.yaw)
     axis = np.array([np.cos(a), np.sin(a)])
     room = max(0.0, PAD_HALF_OPENING - segment.width / 2 - 0.004)
-    lo = np.asarray(box.lower[:2]) + 0.004
-    hi = np.asarray(box.upper[:2]) - 0.004
+    lo = np.asarray(box.lower[:2]) + WALL_CLEARANCE
+    hi = np.asarray(box.upper[:2]) - WALL_CLEARANCE
     shift = 0.0
     for sign in (1.0, -1.0):  # each finger side's outer face must stay inside the walls
         tip = c + sign * HAND_HALF_SPAN * axis
@@ -569,7 +575,8 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
     """Approach, grasp, lift; if held, carry to the tray, place and release; else open."""
     x, y, _ = approach.position
     yaw = approach.yaw
-    floor = arm.u.world.box.lower[2]
+    box = arm.u.world.box
+    floor = box.lower[2]
     contact = None
     if approach.mode == "descend":
         arm.move((x, y, TRANSIT_Z), yaw)
@@ -582,7 +589,6 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
     # tactile: held, or a grasping pad met something that is not the known box (the fingers'
     # stop alone does not tell an object from fingers curled onto the bottom or a wall)
     detector = arm.u.factory.detector
-    box = arm.u.world.box
     touched = (
         detector.stable()
         or "grasp_stable" in info["events"]
