@@ -95,10 +95,10 @@ class VisionBoxPlanner:
 
     def act(self, env, obs, info) -> dict:
         from mp_gym.strategies import (
-            DELIVER,
             TRANSIT_Z,
             VIEW_POSE,
             Outcome,
+            deliver,
             env_action,
             lift,
             lifted_by,
@@ -110,14 +110,20 @@ class VisionBoxPlanner:
             self.after_lift = False
             lifted = lifted_by(info)
             self.vision.feedback(self.approach, Outcome(touched=True, lifted=lifted))
-            self.queue = [(dict(a), "") for a in DELIVER] if lifted else []
+            yaw = self.approach.yaw
+            self.queue = [(a, "") for a in deliver(yaw)] if lifted else []
             self.queue += [({"primitive": RELEASE}, ""), ({}, "up")]
         if self.queue:
             action, tag = self.queue.pop(0)
             self.after_lift = tag == "lift"
             if tag == "up":  # straight up from where the release left the hand
                 x, y = u.robot.arm.tcp_pose()[0][:2]
-                action = {"primitive": MOVE, "position": (x, y, TRANSIT_Z), "preshape": CYLINDRICAL}
+                action = {
+                    "primitive": MOVE,
+                    "position": (x, y, TRANSIT_Z),
+                    "preshape": CYLINDRICAL,
+                    "yaw": self.approach.yaw,
+                }
             return env_action(**action)
         view, yaw = VIEW_POSE
         tcp = np.asarray(u.robot.arm.tcp_pose()[0])
@@ -130,7 +136,7 @@ class VisionBoxPlanner:
             return _action(MOVE, np.asarray(view) + [0.0, 0.0, 0.01], preshape=CYLINDRICAL, yaw=yaw)
         x, y, _ = self.approach.position
         first, *rest = reach_and_grasp(self.approach)
-        self.queue = [(a, "") for a in rest] + [(lift(x, y), "lift")]
+        self.queue = [(a, "") for a in rest] + [(lift(x, y, self.approach.yaw), "lift")]
         return env_action(**first)
 
 

@@ -49,13 +49,17 @@ FINGER_REACH = 0.038
 #: Where the depth camera's view of the box is clear of the arm (tool centre point, yaw deg).
 VIEW_POSE = ((-0.22, -0.18, TRANSIT_Z), -45.0)
 #: Half-size (m) of the open hand's footprint along the opposition axis (outer faces of the
-#: fingers) and the half opening between the pads, from the Tombatossals model.
-HAND_HALF_SPAN = 0.07
+#: fingers' collision geoms) and the half opening between the pads, from the Tombatossals model
+#: (tests/test_box_empty.py measures them on it).
+HAND_HALF_SPAN = 0.072
 PAD_HALF_OPENING = 0.048
-#: Half-width (m) of the open hand's footprint across the opposition axis.
-HAND_HALF_WIDTH = 0.035
-#: How far (m) inside the known walls the open fingers' outer faces are kept.
-WALL_CLEARANCE = 0.004
+#: Half-width (m) of the open hand's footprint across the opposition axis (the second finger's
+#: knuckle and links; the first finger's reach 0.036).
+HAND_HALF_WIDTH = 0.040
+#: How far (m) inside the known walls the open fingers' outer faces are kept: 4 mm, plus the
+#: arm's position error at a guarded contact (up to 3-4 mm), so that a probe at the raster's edge
+#: lands on the bottom and not on the wall's rim with a finger's proximal link.
+WALL_CLEARANCE = 0.008
 #: A grasping-pad contact this far (m) from the known box bottom and walls is an object.
 BOX_TOUCH = 0.012
 #: Above the tray's centre; placed until contact, then released.
@@ -113,16 +117,20 @@ def reach_and_grasp(approach: Approach) -> list[dict]:
     ]
 
 
-def lift(x: float, y: float) -> dict:
-    """Up to the transit height, guarded: held after it means lifted."""
-    return {"primitive": TRANSPORT, "position": (x, y, TRANSIT_Z), "movement": GUARDED}
+def lift(x: float, y: float, yaw: float) -> dict:
+    """Up to the transit height, guarded, the hand's roll kept (a motion primitive without a
+    yaw turns the hand to roll 0, twisting the grasped object among the others): held after it
+    means lifted."""
+    return {"primitive": TRANSPORT, "position": (x, y, TRANSIT_Z), "movement": GUARDED, "yaw": yaw}
 
 
-#: Carry a held object over the tray and put it down until contact (then release).
-DELIVER = (
-    {"primitive": TRANSPORT, "position": (*TRAY_XY, TRANSIT_Z), "movement": FREE},
-    {"primitive": PLACE, "position": (*TRAY_XY, 0.12), "movement": GUARDED},
-)
+def deliver(yaw: float) -> tuple[dict, dict]:
+    """Carry a held object over the tray and put it down until contact (then release), the
+    roll of the grasp kept (turning the wrist in the carry swings the object in the hand)."""
+    return (
+        {"primitive": TRANSPORT, "position": (*TRAY_XY, TRANSIT_Z), "movement": FREE, "yaw": yaw},
+        {"primitive": PLACE, "position": (*TRAY_XY, 0.12), "movement": GUARDED, "yaw": yaw},
+    )
 
 
 def lifted_by(info: dict) -> bool:
@@ -152,11 +160,12 @@ class Arm:
             action["yaw"] = yaw
         return self.step(**action)
 
-    def descend_until_contact(self, xy, floor_z: float) -> float | None:
-        """Move down from the present height until the wrist F/T feels a contact (the place
-        primitive, Eq. 4); the tool centre point height at the contact, None without one."""
+    def descend_until_contact(self, xy, floor_z: float, yaw: float) -> float | None:
+        """Move down from the present height, the hand at roll ``yaw``, until the wrist F/T
+        feels a contact (the place primitive, Eq. 4); the tool centre point height at the
+        contact, None without one."""
         target = (xy[0], xy[1], floor_z + FINGER_REACH + 0.09)
-        info = self.step(primitive=PLACE, position=target, movement=GUARDED)
+        info = self.step(primitive=PLACE, position=target, movement=GUARDED, yaw=yaw)
         return float(self.tcp()[2]) if info["event"] == "success" else None
 
     def open_and_retreat(self) -> None:
@@ -376,7 +385,7 @@ class BlindExploration(Strategy):
             x, y = self._grid[self._here]
             self._index += 1
             arm.move((x, y, TRANSIT_Z), self.yaw)
-            z = arm.descend_until_contact((x, y), floor)
+            z = arm.descend_until_contact((x, y), floor, self.yaw)
             if z is None:  # no contact in reach (cannot happen over a bottom): next probe
                 arm.move((x, y, TRANSIT_Z), self.yaw)
                 self._empty_probes += 1
@@ -395,7 +404,7 @@ class BlindExploration(Strategy):
                 lo, hi = self._bounds(box, yaw)
                 cx = float(np.clip(cx, lo[0], hi[0]))
                 cy = float(np.clip(cy, lo[1], hi[1]))
-                arm.move((x, y, z + 0.03), movement=GUARDED)
+                arm.move((x, y, z + 0.03), self.yaw, movement=GUARDED)
                 return Approach((cx, cy, z + 0.03), yaw, source="object_contact")
             if on_wall or not self.sweep_bottom:  # the box itself: next probe
                 arm.move((x, y, TRANSIT_Z), self.yaw)
@@ -580,7 +589,7 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
     contact = None
     if approach.mode == "descend":
         arm.move((x, y, TRANSIT_Z), yaw)
-        contact = arm.descend_until_contact((x, y), floor)
+        contact = arm.descend_until_contact((x, y), floor, yaw)
     steps = reach_and_grasp(approach)
     if approach.mode == "above":
         for action in steps[:-1]:
@@ -597,14 +606,14 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
             for c in detector.grip_contacts()
         )
     )
-    info = arm.step(**lift(x, y))
+    info = arm.step(**lift(x, y, yaw))
     lifted = lifted_by(info)
     events = list(info["events"])
     if lifted:
-        for action in DELIVER:
+        for action in deliver(yaw):
             arm.step(**action)
     arm.open_and_retreat()
-    arm.move((*arm.tcp()[:2], TRANSIT_Z))
+    arm.move((*arm.tcp()[:2], TRANSIT_Z), yaw)
     return Outcome(touched=bool(touched), lifted=bool(lifted), contact_z=contact, events=events)
 
 

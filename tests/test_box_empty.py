@@ -121,7 +121,7 @@ def test_closing_on_the_empty_bottom_is_not_touching_an_object():
     x = -0.05 if can[0] > 0 else 0.05  # the other half of the box
     arm = Arm(env)
     arm.move((x, -0.09, TRANSIT_Z), 0.0)
-    z = arm.descend_until_contact((x, -0.09), u.world.box.lower[2])
+    z = arm.descend_until_contact((x, -0.09), u.world.box.lower[2], 0.0)
     assert z is not None and z < u.world.box.lower[2] + FINGER_REACH + 0.012  # the bottom
     outcome = attempt(arm, Approach((x, -0.09, z), 0.0, mode="here", always_counts=False))
     assert not outcome.touched and not outcome.lifted
@@ -160,3 +160,79 @@ def test_vision_feels_for_what_the_camera_cannot_see():
     # over the 13 cm marker (its centre, or an end the probe touched)
     assert np.hypot(*(np.asarray(approach.position[:2]) - marker[:2])) < 0.1
     env.close()
+
+
+def test_hand_footprint_constants_cover_the_model():
+    """The strategies' wall checks read the open hand's footprint from constants: they must
+    cover every collision geom of the open hand below its base (a finger's proximal link 1 mm
+    wider than the constant landed on the wall's rim at the raster's edge)."""
+    import mujoco
+
+    from mp_gym.strategies import HAND_HALF_SPAN, HAND_HALF_WIDTH, TRANSIT_Z
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    arm = Arm(env)
+    arm.move((0.0, -0.09, TRANSIT_Z), 0.0)  # open, opposition axis along world x
+    m, d = u.model, u.data
+    tcp = arm.tcp()
+    hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "hand")
+    extent = np.zeros(2)
+    for g in range(m.ngeom):
+        body = int(m.geom_bodyid[g])
+        while body not in (0, hand):
+            body = int(m.body_parentid[body])
+        if body != hand or (m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0):
+            continue
+        centre, half = m.geom_aabb[g][:3], m.geom_aabb[g][3:]
+        corners = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)])
+        world = (corners * half + centre) @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+        if world[:, 2].min() > tcp[2] + 0.099:  # the hand's base (10 cm up) clears the walls
+            continue
+        extent = np.maximum(extent, np.abs(world[:, :2] - tcp[:2]).max(axis=0))
+    env.close()
+    assert extent[0] <= HAND_HALF_SPAN + 1e-3 and extent[0] > HAND_HALF_SPAN - 0.005, extent
+    assert extent[1] <= HAND_HALF_WIDTH + 1e-3 and extent[1] > HAND_HALF_WIDTH - 0.005, extent
+
+
+def test_blind_exploration_of_an_empty_box_ends_after_one_pass():
+    """Over an empty box every probe of the raster lands on the bottom and every sweep meets
+    nothing: the strategy calls the box empty after one pass, without a counted attempt (probes
+    at the raster's edge used to land on the wall's rim and read as objects)."""
+    import mujoco
+
+    from mp_gym.strategies import BlindExploration, empty_box
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",), max_episode_steps=10**5)
+    env.reset(seed=0)
+    u = env.unwrapped
+    u.world.set_object_pose(u.data, u._object_names()[0], (0.5, 0.5, 0.05))  # out of the box
+    mujoco.mj_forward(u.model, u.data)
+    strategy = BlindExploration(np.random.default_rng(0))
+    result = empty_box(env, strategy, max_attempts=20)
+    env.close()
+    assert result["stopped"] == "strategy_done" and result["attempts"] == 0, result
+    # a probe is 3 primitives and its sweep 4: one pass, nothing retried
+    assert result["primitives"] <= 7 * len(strategy._grid), result
+
+
+def test_a_descend_approach_grasps_at_its_roll():
+    """A bottle lying along x is grasped only across it: a top grasp that moves down to contact
+    at roll 90 must descend, grasp and lift at that roll (the descent and the lift used to turn
+    the hand back to roll 0, so random blind grasps all had roll 0)."""
+    import mujoco
+
+    from mp_gym.strategies import TRANSIT_Z, Approach, attempt
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("bottle",), max_episode_steps=10**5)
+    env.reset(seed=0)
+    u = env.unwrapped
+    s = np.sqrt(0.5)
+    bottle = u._object_names()[0]
+    u.world.set_object_pose(u.data, bottle, (-0.02, -0.10, 0.038), (s, 0.0, s, 0.0))
+    mujoco.mj_forward(u.model, u.data)
+    arm = Arm(env)
+    outcome = attempt(arm, Approach((-0.02, -0.10, TRANSIT_Z), 90.0, mode="descend"))
+    env.close()
+    assert outcome.lifted and not u.in_box(), outcome
