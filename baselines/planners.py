@@ -125,15 +125,16 @@ class VisionBoxPlanner:
                     "yaw": self.approach.yaw,
                 }
             return env_action(**action)
-        view, yaw = VIEW_POSE
+        view, roll = VIEW_POSE
+        look = {"primitive": MOVE, "movement": FREE, "preshape": CYLINDRICAL, "yaw": roll}
         tcp = np.asarray(u.robot.arm.tcp_pose()[0])
         if np.linalg.norm(tcp - np.asarray(view)) > 0.03:
-            return _action(MOVE, view, preshape=CYLINDRICAL, yaw=yaw)
+            return env_action(**look, position=view)
         from mp_gym.perception import point_cloud
 
         self.approach = self.vision.choose(point_cloud(u.robot), u.world.box)
         if self.approach is None:  # the box looks empty; stay (the env ends when it is)
-            return _action(MOVE, np.asarray(view) + [0.0, 0.0, 0.01], preshape=CYLINDRICAL, yaw=yaw)
+            return env_action(**look, position=np.asarray(view) + [0.0, 0.0, 0.01])
         x, y, _ = self.approach.position
         first, *rest = reach_and_grasp(self.approach)
         self.queue = [(a, "") for a in rest] + [(lift(x, y, self.approach.yaw), "lift")]

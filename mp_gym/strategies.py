@@ -46,8 +46,8 @@ CYLINDRICAL = 2
 TRANSIT_Z = 0.30
 #: Open fingertips reach this far (m) below the tool centre point (the Tombatossals README).
 FINGER_REACH = 0.038
-#: Where the depth camera's view of the box is clear of the arm (tool centre point, yaw deg).
-VIEW_POSE = ((-0.22, -0.18, TRANSIT_Z), -45.0)
+#: Where the depth camera's view of the box is clear of the arm (tool centre point, roll deg).
+VIEW_POSE = ((-0.22, -0.18, TRANSIT_Z), 45.0)
 #: Half-size (m) of the open hand's footprint along the opposition axis (outer faces of the
 #: fingers' collision geoms) and the half opening between the pads, from the Tombatossals model
 #: (tests/test_box_empty.py measures them on it).
@@ -97,11 +97,16 @@ class Outcome:
 
 
 def env_action(**action) -> dict:
-    """The env's Dict action from one given in metres (``position``) and degrees (``yaw``)."""
+    """The env's Dict action from one given in metres (``position``) and degrees (``yaw``).
+
+    Here ``yaw`` is the top-down hand's roll as the strategies measure it, the opposition axis
+    counter-clockwise from world x seen from above; the env's yaw turns the hand about its
+    approach axis, which points down: the same angle with the opposite sign
+    (:func:`mp_gym.perception.grasp_roll_deg`)."""
     if "position" in action:
         action["position"] = to_normalised(np.asarray(action["position"], dtype=float))
     if "yaw" in action:
-        action["yaw"] = np.array([np.clip(action["yaw"] / MAX_YAW_DEG, -1, 1)], np.float32)
+        action["yaw"] = np.array([np.clip(-action["yaw"] / MAX_YAW_DEG, -1, 1)], np.float32)
     return action
 
 

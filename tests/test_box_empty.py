@@ -236,3 +236,48 @@ def test_a_descend_approach_grasps_at_its_roll():
     outcome = attempt(arm, Approach((-0.02, -0.10, TRANSIT_Z), 90.0, mode="descend"))
     env.close()
     assert outcome.lifted and not u.in_box(), outcome
+
+
+def test_the_strategies_roll_is_the_hands_roll_seen_from_above():
+    """A strategy's roll is the opposition axis's angle from world x, counter-clockwise seen
+    from above (as the segments measure it); the env's yaw turns the hand about its approach
+    axis, which points down. Mixing the two mirrored every grasp not at 0 or 90 degrees."""
+    from mp_gym.strategies import TRANSIT_Z
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    arm = Arm(env)
+    for roll in (30.0, -60.0):
+        arm.move((0.0, -0.09, TRANSIT_Z), roll)
+        pads = u.robot.hand.pad_centres()
+        axis = pads["f1"] + pads["f2"] - 2 * pads["thumb"]
+        angle = np.degrees(np.arctan2(axis[1], axis[0]))
+        assert abs((angle - roll + 90) % 180 - 90) < 5, (roll, angle)
+    env.close()
+
+
+def test_vision_grasps_a_slab_lying_at_any_yaw():
+    """A speaker lying flat at 30 and 148 degrees: the segment's narrow axis gives the roll, and
+    the grasp across it lifts the speaker (with the roll mirrored, both failed)."""
+    import mujoco
+
+    from mp_gym.perception import point_cloud
+    from mp_gym.strategies import Vision, attempt
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("speaker",), max_episode_steps=10**5)
+    u = env.unwrapped
+    for angle in (30.0, 148.0):
+        env.reset(seed=0)
+        half = np.radians(angle) / 2
+        speaker = u._object_names()[0]
+        u.world.set_object_pose(
+            u.data, speaker, (0.0, -0.09, 0.0275), (np.cos(half), 0.0, 0.0, np.sin(half))
+        )
+        mujoco.mj_forward(u.model, u.data)
+        arm = Arm(env)
+        arm.view()
+        approach = Vision(np.random.default_rng(0)).choose(point_cloud(u.robot), u.world.box)
+        outcome = attempt(arm, approach)
+        assert outcome.lifted and not u.in_box(), (angle, approach, outcome)
+    env.close()
