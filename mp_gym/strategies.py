@@ -273,6 +273,9 @@ class Strategy:
 
     def __init__(self, rng: np.random.Generator) -> None:
         self.rng = rng
+        #: Set when the strategy ends while it still senses something it could not lift (the
+        #: blind exploration's ``give_up``): the run ended, the box need not be empty.
+        self.gave_up = False
 
     def next_approach(self, arm: Arm) -> Approach | None:
         """The next approach, or None when the strategy decides the box is empty."""
@@ -420,6 +423,7 @@ class BlindExploration(Strategy):
             return Approach(
                 (x, y, z), self.yaw, mode="here", always_counts=False, source="bottom_sweep"
             )
+        self.gave_up = self._fruitless >= self.give_up
         return None
 
     def _contact_xy(self, arm: Arm) -> tuple[float, float]:
@@ -501,6 +505,7 @@ class Vision(Strategy):
             approach = look()
             if approach is not None:
                 self._touch.restart()
+        self.gave_up = approach is None and self._touch.gave_up
         return approach
 
     def choose(self, points: np.ndarray, box) -> Approach | None:
@@ -628,7 +633,9 @@ def empty_box(
     """Run the pick and place loop until the strategy is done or a bound is reached.
 
     Returns per run: ``attempts_by_remaining`` (objects in the box when the attempts were made ->
-    attempts until that number dropped), ``attempts``, ``emptied``, ``stopped`` (why it ended),
+    attempts until that number dropped), ``attempts``, ``emptied``, ``stopped`` (why it ended:
+    ``strategy_done``, ``strategy_gave_up`` (:attr:`Strategy.gave_up`), ``attempt_bound`` or
+    ``primitive_bound``),
     ``delivered`` and ``primitives``. The record reads the ground truth (``in_box``); the
     strategy does not (but for the random-blind "person").
     """
@@ -648,6 +655,7 @@ def empty_box(
             break
         approach = strategy.next_approach(arm)
         if approach is None:
+            stopped = "strategy_gave_up" if strategy.gave_up else "strategy_done"
             break
         outcome = attempt(arm, approach)
         strategy.feedback(approach, outcome)

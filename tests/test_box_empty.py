@@ -281,3 +281,49 @@ def test_vision_grasps_a_slab_lying_at_any_yaw():
         outcome = attempt(arm, approach)
         assert outcome.lifted and not u.in_box(), (angle, approach, outcome)
     env.close()
+
+
+class _ProbeArm:
+    """The few Arm calls the blind exploration makes, over a box whose every probe lands
+    ``contact`` m above the bottom (no physics)."""
+
+    def __init__(self, contact: float) -> None:
+        from types import SimpleNamespace
+
+        from mp_gym.robot.world import Region
+        from mp_gym.strategies import FINGER_REACH
+
+        box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
+        sensors = SimpleNamespace(tactile=dict)
+        self.u = SimpleNamespace(
+            world=SimpleNamespace(box=box), robot=SimpleNamespace(sensors=sensors)
+        )
+        self._z = box.lower[2] + FINGER_REACH + contact
+        self._xy = (0.0, 0.0)
+
+    def move(self, xyz, yaw=None, movement=0, preshape=2):
+        self._xy = tuple(xyz[:2])
+
+    def descend_until_contact(self, xy, floor_z, yaw):
+        self._xy = tuple(xy)
+        return self._z
+
+    def tcp(self):
+        return np.array([*self._xy, self._z])
+
+
+def test_blind_exploration_says_when_it_gave_up():
+    """Touches that never lead to a lift end the exploration after ``give_up`` of them, and it
+    says so (the run's ``stopped`` is then ``strategy_gave_up``, not ``strategy_done``); a pass
+    that touches nothing ends without giving up."""
+    from mp_gym.strategies import BlindExploration, Outcome
+
+    for contact, gave_up in ((0.03, True), (0.0, False)):
+        strategy = BlindExploration(np.random.default_rng(0), give_up=10)
+        arm = _ProbeArm(contact)
+        for _ in range(200):
+            approach = strategy.next_approach(arm)
+            if approach is None:
+                break
+            strategy.feedback(approach, Outcome(touched=contact > 0, lifted=False))
+        assert approach is None and strategy.gave_up is gave_up, (contact, strategy.gave_up)
