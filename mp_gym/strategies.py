@@ -37,6 +37,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from mp_gym.envs.spaces import MAX_YAW_DEG, to_normalised
+from mp_gym.perception import wrap_roll_deg
 
 #: Primitive indices of the env's action space (mp_gym.envs.spaces.PRIMITIVE_LIST).
 MOVE, TRANSPORT, PLACE, GRASP, RELEASE = 0, 1, 2, 5, 6
@@ -181,11 +182,6 @@ class Arm:
         self.move(xyz, yaw)
 
 
-def _wrap_yaw(deg: float) -> float:
-    """The same opposition axis with the roll in [-90, 90) (the hand is symmetric enough)."""
-    return float((deg + 90.0) % 180.0 - 90.0)
-
-
 # -- perception for the vision strategy ----------------------------------------------------------
 
 
@@ -255,7 +251,7 @@ def box_segments(
         # principal axes of the footprint: the fingers close across the narrow one
         _, vecs = np.linalg.eigh(xy.T @ xy)
         minor = vecs[:, 0]
-        yaw = _wrap_yaw(np.degrees(np.arctan2(minor[1], minor[0])))
+        yaw = wrap_roll_deg(np.degrees(np.arctan2(minor[1], minor[0])))
         along, across = xy @ minor, xy @ vecs[:, 1]
         width = float(along.max() - along.min()) + cell / 2
         length = float(across.max() - across.min()) + cell / 2
@@ -356,9 +352,9 @@ class BlindExploration(Strategy):
 
     def _bounds(self, box, yaw: float) -> tuple[np.ndarray, np.ndarray]:
         """Where the tool centre point may be with roll ``yaw`` so that the open hand's
-        footprint (fingers +-7 cm along its x, +-3.5 cm across) stays inside the known walls
-        and the fingertips land on the bottom, not on a wall."""
-        along_x = abs(_wrap_yaw(yaw)) < 45
+        footprint (HAND_HALF_SPAN along its x, HAND_HALF_WIDTH across) stays WALL_CLEARANCE
+        inside the known walls and the fingertips land on the bottom, not on a wall."""
+        along_x = abs(wrap_roll_deg(yaw)) < 45
         half = np.array(
             [HAND_HALF_SPAN, HAND_HALF_WIDTH] if along_x else [HAND_HALF_WIDTH, HAND_HALF_SPAN]
         )
@@ -408,7 +404,7 @@ class BlindExploration(Strategy):
                     self._empty_probes = 0
                 else:
                     self._empty_probes += 1
-                yaw = _wrap_yaw(self.yaw + 90.0 * (self._tries.get(self._here, 0) % 2))
+                yaw = wrap_roll_deg(self.yaw + 90.0 * (self._tries.get(self._here, 0) % 2))
                 lo, hi = self._bounds(box, yaw)
                 cx = float(np.clip(cx, lo[0], hi[0]))
                 cy = float(np.clip(cy, lo[1], hi[1]))
@@ -559,7 +555,7 @@ class Vision(Strategy):
 
 def _turned(segment: Segment) -> Segment:
     """The segment grasped across its length (the hand turned 90 degrees)."""
-    return replace(segment, yaw=_wrap_yaw(segment.yaw + 90.0), width=segment.length)
+    return replace(segment, yaw=wrap_roll_deg(segment.yaw + 90.0), width=segment.length)
 
 
 def clear_of_walls(segment: Segment, box) -> tuple[tuple[float, float], bool]:
