@@ -22,8 +22,10 @@ is reached, and counts the attempts per object removed.
   background (box floor and walls) removed, clusters; the centroid of a random cluster approached
   from the top, the hand's roll across the cluster's narrow axis. Ends when no cluster is left.
   Beyond the paper, the random cluster is drawn among those the open hand can grasp with its
-  fingers inside the walls (any cluster when none can), so an object lying against a wall waits
-  until the others are out or it has moved.
+  fingers inside the walls, so an object lying against a wall waits until the others are out
+  or it has moved; when none can be, a low one is slid off the wall with the slide primitive
+  (the hook pressing its top, Eq. 6) and the box looked at again. Clusters are split where two
+  objects' tops meet in a valley (a watershed on the height map), not only where heights step.
 
 Ground truth in the loop (:func:`empty_box`) is read for the record only (objects remaining per
 attempt, the box emptied), never to decide an approach.
@@ -31,7 +33,6 @@ attempt, the box emptied), never to decide an approach.
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -40,9 +41,9 @@ from mp_gym.envs.spaces import MAX_YAW_DEG, to_normalised
 from mp_gym.perception import wrap_roll_deg
 
 #: Primitive indices of the env's action space (mp_gym.envs.spaces.PRIMITIVE_LIST).
-MOVE, TRANSPORT, PLACE, GRASP, RELEASE = 0, 1, 2, 5, 6
+MOVE, TRANSPORT, PLACE, SLIDE, GRASP, RELEASE = 0, 1, 2, 4, 5, 6
 FREE, GUARDED = 0, 1
-CYLINDRICAL = 2
+CYLINDRICAL, HOOK = 2, 4
 #: Height (m) of the tool centre point when moving across the cell: clears the tallest object.
 TRANSIT_Z = 0.30
 #: Open fingertips reach this far (m) below the tool centre point (the Tombatossals README).
@@ -63,6 +64,11 @@ HAND_HALF_WIDTH = 0.040
 WALL_CLEARANCE = 0.008
 #: A grasping-pad contact this far (m) from the known box bottom and walls is an object.
 BOX_TOUCH = 0.012
+#: How much farther (m) than its grasp needs a segment is slid off the walls.
+SLIDE_MARGIN = 0.005
+#: Segments whose top is at most this high (m) above the box floor are slid off a wall (the
+#: hook presses their top); a taller one would tip over, and is grasped where it stands.
+SLIDE_MAX_HEIGHT = 0.07
 #: Above the tray's centre; placed until contact, then released.
 TRAY_XY = (0.0, 0.14)
 
@@ -76,12 +82,14 @@ class Approach:
     position: tuple[float, float, float]
     yaw: float = 0.0
     #: "above": move there, then grasp; "descend": from above, move down until contact, then
-    #: grasp; "here": grasp from where the hand is (it is there already).
+    #: grasp; "here": grasp from where the hand is (it is there already); "slide": no grasp,
+    #: the hook presses the object's top at ``position`` and slides it to ``slide_to``.
     mode: str = "above"
     #: Whether this grasp counts as an attempt whatever it touches (False: only when the fingers
     #: close on something, i.e. the exploration found an object).
     always_counts: bool = True
     source: str = ""
+    slide_to: tuple[float, float] | None = None
 
 
 @dataclass
@@ -193,6 +201,8 @@ class Segment:
     width: float  # extent (m) of its points along that opposition axis
     count: int
     length: float = 0.0  # extent (m) across it, along the footprint's major axis
+    #: indices of its points in the cloud it was segmented from
+    index: np.ndarray | None = field(default=None, compare=False, repr=False)
 
 
 def box_segments(
@@ -204,22 +214,28 @@ def box_segments(
     height: float = 0.40,
     cell: float = 0.01,
     max_step: float = 0.006,
+    saddle: float | None = 0.004,
     min_points: int = 12,
 ) -> list[Segment]:
     """Objects in the box from a world-frame depth cloud.
 
     Pass-through filter on the box's inner bounds (shrunk by ``wall_margin``: the walls' inner
     faces are background) from ``floor_margin`` above the box floor (the floor is background) up
-    to ``height``; then region growing on a height map of ``cell`` grid cells: neighbouring cells
-    (8-connected) belong together when their highest points differ by at most ``max_step``. Unlike
-    plain connected components (:func:`mp_gym.perception.clusters`), this splits touching objects
-    of different heights, which a cluttered box is full of.
+    to ``height``; then a height map of ``cell`` grid cells (each cell's highest point), split
+    into objects: neighbouring cells (8-connected) belong together when their heights differ by
+    at most ``max_step``, and, unlike plain connected components
+    (:func:`mp_gym.perception.clusters`), two hills joined by a valley are two objects. Cells are
+    flooded from the highest down (a watershed); where two regions meet, they merge only when
+    the lower one's peak rises less than ``saddle`` above the meeting cell (depth noise on one
+    flat top), so a lying glass against a sponge, whose sides slope smoothly into each other, is
+    two segments. ``saddle=None``: no valley splits (region growing on ``max_step`` only).
     """
     lo = np.array(
         [box.lower[0] + wall_margin, box.lower[1] + wall_margin, box.lower[2] + floor_margin]
     )
     hi = np.array([box.upper[0] - wall_margin, box.upper[1] - wall_margin, height])
-    pts = points[np.all((points >= lo) & (points <= hi), axis=1)]
+    inside = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=1))
+    pts = points[inside]
     if len(pts) == 0:
         return []
     ij = np.floor((pts[:, :2] - lo[:2]) / cell).astype(int)
@@ -227,22 +243,37 @@ def box_segments(
     for k, key in enumerate(map(tuple, ij)):
         cells.setdefault(key, []).append(k)
     top = {c: float(pts[v, 2].max()) for c, v in cells.items()}
-    seen: set[tuple[int, int]] = set()
-    found = []
-    for start in sorted(cells, key=lambda c: -top[c]):  # grow from the highest cells
-        if start in seen:
+    parent: dict[int, int] = {}
+    peak: dict[int, float] = {}
+
+    def find(r: int) -> int:
+        while parent[r] != r:
+            parent[r] = parent[parent[r]]
+            r = parent[r]
+        return r
+
+    label: dict[tuple[int, int], int] = {}
+    for c in sorted(cells, key=lambda c: -top[c]):  # flood from the highest cells down
+        near = {
+            find(label[n])
+            for n in ((c[0] + dx, c[1] + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1))
+            if n in label and abs(top[n] - top[c]) <= max_step
+        }
+        if not near:
+            parent[len(parent)] = len(parent)
+            label[c] = len(parent) - 1
+            peak[label[c]] = top[c]
             continue
-        seen.add(start)
-        queue, members = deque([start]), []
-        while queue:
-            c = queue.popleft()
-            members.append(c)
-            for dx in (-1, 0, 1):
-                for dy in (-1, 0, 1):
-                    n = (c[0] + dx, c[1] + dy)
-                    if n in cells and n not in seen and abs(top[n] - top[c]) <= max_step:
-                        seen.add(n)
-                        queue.append(n)
+        best = max(near, key=lambda r: peak[r])
+        for r in near - {best}:
+            if saddle is None or peak[r] - top[c] < saddle:
+                parent[r] = best  # a noise bump on the same surface, not another object
+        label[c] = best
+    regions: dict[int, list[tuple[int, int]]] = {}
+    for c, r in label.items():
+        regions.setdefault(find(r), []).append(c)
+    found = []
+    for members in sorted(regions.values(), key=lambda m: -max(top[c] for c in m)):
         index = [k for c in members for k in cells[c]]
         if len(index) < min_points:
             continue
@@ -256,7 +287,15 @@ def box_segments(
         width = float(along.max() - along.min()) + cell / 2
         length = float(across.max() - across.min()) + cell / 2
         found.append(
-            Segment(group.mean(axis=0), float(group[:, 2].max()), yaw, width, len(index), length)
+            Segment(
+                group.mean(axis=0),
+                float(group[:, 2].max()),
+                yaw,
+                width,
+                len(index),
+                length,
+                inside[index],
+            )
         )
     return found
 
@@ -465,17 +504,30 @@ class Vision(Strategy):
     behind a 7 cm wall). So when the cloud shows no segment, the box is felt for what the
     camera misses before it is called empty (``feel_hidden``): a probe-only pass of the blind
     exploration's raster (moves down to contact), an object it touches grasped over the contact.
+
+    When no segment can be grasped with the open fingers inside the walls (``slide_walls``), a
+    low one (top at most SLIDE_MAX_HEIGHT above the floor) is slid off the walls instead
+    (:func:`slide_off_walls`, twice at most at one place; the slide counts as an attempt):
+    a speaker lying flat 1 cm from a wall has no grasp a finger fits beside.
     """
 
     name = "vision"
 
     def __init__(
-        self, rng, *, clearance: float = 0.015, shift: float = 0.025, feel_hidden: bool = True
+        self,
+        rng,
+        *,
+        clearance: float = 0.015,
+        shift: float = 0.025,
+        feel_hidden: bool = True,
+        slide_walls: bool = True,
     ) -> None:
         super().__init__(rng)
         self.clearance = clearance
         self.shift = shift
         self.feel_hidden = feel_hidden
+        self.slide_walls = slide_walls
+        self._slid: list[tuple[float, float]] = []  # segment centres (m) slid off the walls
         self.last_segments: list[Segment] = []
         self._failed: list[tuple[float, float]] = []  # segment centres (m) not lifted
         self._centre = (0.0, 0.0)  # the segment of the last approach
@@ -514,8 +566,23 @@ class Vision(Strategy):
             return None
         grasps = [self._grasp_of(s, box) for s in segments]
         pool = [g for g in grasps if g[3]] or grasps
-        centre, chosen, (x, y), _ = pool[int(self.rng.integers(len(pool)))]
+        centre, chosen, (x, y), fits = pool[int(self.rng.integers(len(pool)))]
         self._centre = centre
+        if not fits and self.slide_walls:
+            # no segment the open hand fits beside: slide a low one off the walls it lies
+            # against (the hook on its top), then look again; twice at most at one place
+            move = slide_off_walls(chosen, box)
+            low = chosen.top - box.lower[2] <= SLIDE_MAX_HEIGHT
+            if move is not None and low and self._near(self._slid, centre) < 2:
+                (px, py), target, roll = move
+                self._slid.append(centre)
+                return Approach(
+                    (px, py, chosen.top),
+                    roll,
+                    mode="slide",
+                    source="slide",
+                    slide_to=target,
+                )
         z = chosen.top + FINGER_REACH + self.clearance
         return Approach((x, y, float(z)), chosen.yaw, source="cluster")
 
@@ -543,13 +610,17 @@ class Vision(Strategy):
                 chosen, xy, fits = turned, xy_t, True
         return centre, chosen, xy, fits
 
-    def _misses_near(self, xy, radius: float = 0.03) -> int:
-        return sum(np.hypot(xy[0] - fx, xy[1] - fy) < radius for fx, fy in self._failed)
+    def _misses_near(self, xy) -> int:
+        return self._near(self._failed, xy)
+
+    @staticmethod
+    def _near(places, xy, radius: float = 0.03) -> int:
+        return sum(np.hypot(xy[0] - fx, xy[1] - fy) < radius for fx, fy in places)
 
     def feedback(self, approach: Approach, outcome: Outcome) -> None:
         if self._feeling:
             self._touch.feedback(approach, outcome)
-        elif not outcome.lifted:
+        elif approach.mode != "slide" and not outcome.lifted:
             self._failed.append(self._centre)
 
 
@@ -580,6 +651,41 @@ def clear_of_walls(segment: Segment, box) -> tuple[tuple[float, float], bool]:
     return (float(c[0]), float(c[1])), bool(abs(shift) <= room)
 
 
+def slide_off_walls(
+    segment: Segment, box
+) -> tuple[tuple[float, float], tuple[float, float], float] | None:
+    """How to slide a segment the open hand does not fit beside off the walls: where the hook
+    presses its top, where the press point goes (the object's centre moved so far that its
+    grasp across its narrow axis fits) and the hand's roll (its long side along the wall the
+    object moves off). The press point keeps the hand's footprint (that of the open hand:
+    the folded fingers' proximal links reach as far) WALL_CLEARANCE off the walls' rims and
+    5 mm inside the object's top as the camera sees it. None when the object is clear of the
+    walls already, or too close to them to press its top."""
+    c = np.asarray(segment.centroid[:2], dtype=float)
+    a = np.radians(segment.yaw)
+    axis = np.abs([np.cos(a), np.sin(a)])
+    cross = axis[::-1]
+    lower, upper = np.asarray(box.lower[:2]), np.asarray(box.upper[:2])
+    extent = HAND_HALF_SPAN * axis + HAND_HALF_WIDTH * cross + WALL_CLEARANCE + SLIDE_MARGIN
+    lo, hi = lower + extent, upper - extent
+    target = np.where(lo <= hi, np.clip(c, lo, hi), (lower + upper) / 2)
+    move = target - c
+    if float(np.hypot(*move)) < 0.01:
+        return None
+    roll = 0.0 if abs(move[1]) >= abs(move[0]) else 90.0
+    hook = (
+        np.array(
+            [HAND_HALF_SPAN, HAND_HALF_WIDTH] if roll == 0.0 else [HAND_HALF_WIDTH, HAND_HALF_SPAN]
+        )
+        + WALL_CLEARANCE
+    )
+    press = np.clip(c, lower + hook, upper - hook)
+    half = axis * segment.width / 2 + cross * segment.length / 2  # the object's half extent
+    if np.any(np.abs(press - c) > half - 0.005):
+        return None
+    return (float(press[0]), float(press[1])), tuple(float(v) for v in press + move), roll
+
+
 STRATEGIES = {cls.name: cls for cls in (RandomBlind, BlindExploration, Vision)}
 
 
@@ -590,6 +696,8 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
     """Approach, grasp, lift; if held, carry to the tray, place and release; else open."""
     x, y, _ = approach.position
     yaw = approach.yaw
+    if approach.mode == "slide":
+        return slide(arm, approach)
     box = arm.u.world.box
     floor = box.lower[2]
     contact = None
@@ -623,6 +731,19 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
     return Outcome(touched=bool(touched), lifted=bool(lifted), contact_z=contact, events=events)
 
 
+def slide(arm: Arm, approach: Approach) -> Outcome:
+    """The slide primitive (Eq. 6) on an object's top: the hook preshaped over it, the palm
+    pressed on it and moved to ``slide_to`` within the force band, then up again."""
+    x, y, top = approach.position
+    yaw = approach.yaw
+    arm.move((x, y, TRANSIT_Z), yaw, preshape=HOOK)
+    # the folded fingers end about at the palm, 6 cm above the tool centre point
+    arm.move((x, y, top + 0.06), yaw, movement=GUARDED, preshape=HOOK)
+    info = arm.step(primitive=SLIDE, position=(*approach.slide_to, top), yaw=yaw)
+    arm.move((*arm.tcp()[:2], TRANSIT_Z), yaw, preshape=HOOK)  # opening would kick it
+    return Outcome(touched=info["event"] == "success", lifted=False, events=list(info["events"]))
+
+
 def empty_box(
     env, strategy: Strategy, *, max_attempts: int = 150, max_primitives: int = 6000
 ) -> dict:
@@ -641,6 +762,7 @@ def empty_box(
     remaining = len(u.in_box())
     current = 0
     attempts = 0
+    slides = 0
     stopped = "strategy_done"
     while True:
         if attempts >= max_attempts:
@@ -655,6 +777,7 @@ def empty_box(
             break
         outcome = attempt(arm, approach)
         strategy.feedback(approach, outcome)
+        slides += approach.mode == "slide"
         if approach.always_counts or outcome.touched or outcome.lifted:
             attempts += 1
             current += 1
@@ -670,4 +793,5 @@ def empty_box(
         "delivered": len(u.in_tray()),
         "stopped": stopped,
         "primitives": arm.steps,
+        "slides": slides,
     }

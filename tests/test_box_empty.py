@@ -327,3 +327,96 @@ def test_blind_exploration_says_when_it_gave_up():
                 break
             strategy.feedback(approach, Outcome(touched=contact > 0, lifted=False))
         assert approach is None and strategy.gave_up is gave_up, (contact, strategy.gave_up)
+
+
+def _ridge(peak_y, peak_z, slope, ys, half_x=0.05, step=0.004):
+    """Top-surface points (world) of a rounded object lying along world x: its height falls
+    ``slope`` m per m on either side of its ridge at ``peak_y``."""
+    xs = np.arange(-half_x, half_x + 1e-9, step)
+    return np.array([(x, y, peak_z - slope * abs(y - peak_y)) for x in xs for y in ys])
+
+
+def test_segments_split_objects_whose_sides_slope_into_each_other():
+    """Two rounded objects side by side whose sides slope into each other in steps the region
+    growing accepts (3 mm per 1 cm cell), which merged them into one segment: the watershed
+    floods from the top and keeps the two hills apart at their valley (6.5 mm below the lower
+    top); a flat top with depth noise stays one segment."""
+    from mp_gym.robot.world import Region
+
+    box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
+    valley = -0.0617  # where the two slopes meet
+    left = _ridge(-0.12, 0.066, 0.3, np.arange(-0.16, valley, 0.004))
+    right = _ridge(-0.04, 0.055, 0.3, np.arange(valley, -0.01, 0.004))
+    cloud = np.vstack([left, right])
+    assert len(box_segments(cloud, box, saddle=None)) == 1
+    split = box_segments(cloud, box)
+    assert len(split) == 2
+    assert np.allclose(sorted(s.top for s in split), [0.055, 0.066], atol=0.0015)
+    assert all(abs(s.centroid[1] - y) < 0.015 for s, y in zip(split, (-0.12, -0.04), strict=True))
+    noisy = _slab((0.0, -0.09), (0.05, 0.04), 0.05)
+    noisy[:, 2] += np.random.default_rng(0).normal(0.0, 0.001, len(noisy))
+    assert len(box_segments(noisy, box)) == 1
+
+
+def test_slide_off_walls_plans_a_press_the_hook_fits():
+    """A slab lying flat against a wall is slid off it: pressed where the hook's footprint keeps
+    clear of the wall's rim and still lies on the slab, moved so far that its grasp fits; a
+    slab clear of the walls is not slid, nor is a marker too close to press."""
+    from mp_gym.robot.world import Region
+    from mp_gym.strategies import HAND_HALF_WIDTH, WALL_CLEARANCE, clear_of_walls, slide_off_walls
+
+    box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
+    (speaker,) = box_segments(_slab((0.04, -0.162), (0.07, 0.027), 0.045), box)
+    assert clear_of_walls(speaker, box)[1] is False
+    (press, target, roll) = slide_off_walls(speaker, box)
+    assert roll == 0.0  # the hand's long side along the -y wall
+    assert press[1] - HAND_HALF_WIDTH - WALL_CLEARANCE >= box.lower[1] - 1e-9
+    assert press[1] <= -0.162 + 0.027 - 0.005 + 1e-9  # on the slab
+    moved = type(speaker)(
+        speaker.centroid + np.array([*np.subtract(target, press), 0.0]),
+        speaker.top,
+        speaker.yaw,
+        speaker.width,
+        speaker.count,
+        speaker.length,
+    )
+    assert clear_of_walls(moved, box)[1] is True
+    (centred,) = box_segments(_slab((0.0, -0.09), (0.07, 0.027), 0.045), box)
+    assert slide_off_walls(centred, box) is None
+    (marker,) = box_segments(_slab((0.0, -0.176), (0.065, 0.009), 0.028), box)
+    assert slide_off_walls(marker, box) is None
+
+
+def test_the_slide_moves_a_slab_off_the_wall():
+    """The slide primitive with the hook on a speaker lying flat against the -y wall moves it
+    off the wall (contact friction, the palm pressing within the force band), and the vision
+    strategy then grasps it where it could not before."""
+    import mujoco
+
+    from mp_gym.strategies import Vision, clear_of_walls, slide
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("speaker",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    name = u._object_names()[0]
+    box = u.world.box
+    u.world.set_object_pose(u.data, name, (0.04, box.lower[1] + 0.028, box.lower[2] + 0.0175))
+    mujoco.mj_forward(u.model, u.data)
+    for _ in range(250):
+        mujoco.mj_step(u.model, u.data)
+    before = u.world.object_pose(u.data, name)[0]
+    arm = Arm(env)
+    vision = Vision(np.random.default_rng(0))
+    approach = vision.next_approach(arm)
+    assert approach.mode == "slide", approach
+    (segment,) = vision.last_segments
+    assert not clear_of_walls(segment, box)[1]
+    outcome = slide(arm, approach)
+    after = u.world.object_pose(u.data, name)[0]
+    assert outcome.touched and not outcome.lifted
+    assert after[1] - before[1] > 0.03, (before, after)  # 3 cm or more off the wall
+    grasp = vision.next_approach(arm)
+    assert grasp.mode == "above"
+    (segment,) = vision.last_segments
+    assert clear_of_walls(segment, box)[1]  # its grasp now fits beside the wall
+    env.close()

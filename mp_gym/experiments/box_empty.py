@@ -134,11 +134,13 @@ def summarize(results: list[dict], seed: int) -> dict:
                     "delivered",
                     "stopped",
                     "primitives",
+                    "slides",
                     "wall_s",
                     "attempts_by_remaining",
                 )
             }
             | {"censored": r["attempts"] - sum(r["attempts_by_remaining"].values())}
+            | {"slides": r.get("slides", 0)}
             for r in results
         ],
     }
@@ -159,6 +161,14 @@ def _headline(strategies: dict) -> str:
         )
         text += " (vision fewest, as the paper)" if fewest else " (vision NOT fewest)"
     return text
+
+
+def _slides(summary: dict) -> dict[str, int]:
+    """Per strategy, the slides of all its runs."""
+    out: dict[str, int] = {name: 0 for name in summary["strategies"]}
+    for t in summary.get("trials", []):
+        out[t["strategy"]] = out.get(t["strategy"], 0) + t.get("slides", 0)
+    return out
 
 
 def write_report(summary: dict, out_dir: Path) -> list[Path]:
@@ -194,6 +204,10 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
         "figure's means are not in the text).",
         "",
         f"**{summary['headline']}**",
+        "",
+        "Slides (an object slid off a wall with the hook, each counted as an attempt): "
+        + ", ".join(f"{name.replace('_', ' ')} {n}" for name, n in _slides(summary).items())
+        + ".",
         "",
     ]
     md = out_dir / "box_empty.md"
