@@ -22,10 +22,12 @@ is reached, and counts the attempts per object removed.
   background (box floor and walls) removed, clusters; the centroid of a random cluster approached
   from the top, the hand's roll across the cluster's narrow axis. Ends when no cluster is left.
   Beyond the paper, the random cluster is drawn among those the open hand can grasp with its
-  fingers inside the walls, so an object lying against a wall waits until the others are out
-  or it has moved; when none can be, a low one is slid off the wall with the slide primitive
-  (the hook pressing its top, Eq. 6) and the box looked at again. Clusters are split where two
-  objects' tops meet in a valley (a watershed on the height map), not only where heights step.
+  fingers inside the walls and landing beside it, not on a neighbour's top (the cloud's height
+  map, :class:`HeightMap`), so an object lying against a wall or hemmed in waits until the
+  others are out or it has moved; when none can be, a low one is slid off the wall with the
+  slide primitive (the hook pressing its top, Eq. 6) and the box looked at again. Clusters are
+  split where two objects' tops meet in a valley (a watershed on the height map), not only
+  where heights step.
 
 Ground truth in the loop (:func:`empty_box`) is read for the record only (objects remaining per
 attempt, the box emptied), never to decide an approach.
@@ -64,8 +66,14 @@ HAND_HALF_WIDTH = 0.040
 WALL_CLEARANCE = 0.008
 #: A grasping-pad contact this far (m) from the known box bottom and walls is an object.
 BOX_TOUCH = 0.012
+#: How far (m) below a segment's top the open fingers must reach beside it for a grasp (the
+#: pads close on its side, not on its neighbours).
+FINGER_DEPTH = 0.02
 #: How much farther (m) than its grasp needs a segment is slid off the walls.
 SLIDE_MARGIN = 0.005
+#: The slide primitive stops within 1 cm of its target (mp_gym.controllers.motion.Slide): its
+#: target lies this much (m) beyond where the press point must get to.
+SLIDE_STOP = 0.01
 #: Segments whose top is at most this high (m) above the box floor are slid off a wall (the
 #: hook presses their top); a taller one would tip over, and is grasped where it stands.
 SLIDE_MAX_HEIGHT = 0.07
@@ -374,6 +382,7 @@ class BlindExploration(Strategy):
         yaw: float = 0.0,
         sweep_bottom: bool = True,
         give_up: int = 40,
+        slide_walls: bool = True,
     ) -> None:
         super().__init__(rng)
         self.spacing = spacing
@@ -382,6 +391,8 @@ class BlindExploration(Strategy):
         self.yaw = yaw
         self.sweep_bottom = sweep_bottom
         self.give_up = give_up
+        self.slide_walls = slide_walls
+        self._slides: dict[int, int] = {}  # raster spot -> objects slid off the walls there
         self._grid: list[tuple[float, float]] = []
         self._index = 0
         self._empty_probes = 0
@@ -445,10 +456,18 @@ class BlindExploration(Strategy):
                     self._empty_probes += 1
                 yaw = wrap_roll_deg(self.yaw + 90.0 * (self._tries.get(self._here, 0) % 2))
                 lo, hi = self._bounds(box, yaw)
-                cx = float(np.clip(cx, lo[0], hi[0]))
-                cy = float(np.clip(cy, lo[1], hi[1]))
+                gx = float(np.clip(cx, lo[0], hi[0]))
+                gy = float(np.clip(cy, lo[1], hi[1]))
                 arm.move((x, y, z + 0.03), self.yaw, movement=GUARDED)
-                return Approach((cx, cy, z + 0.03), yaw, source="object_contact")
+                top = z - FINGER_REACH  # the open fingertips touched its top
+                plan = self._slide_plan(box, (cx, cy), (gx, gy), top)
+                if plan is not None:
+                    self._slides[self._here] = self._slides.get(self._here, 0) + 1
+                    press, target, roll = plan
+                    return Approach(
+                        (*press, top), roll, mode="slide", source="slide", slide_to=target
+                    )
+                return Approach((gx, gy, z + 0.03), yaw, source="object_contact")
             if on_wall or not self.sweep_bottom:  # the box itself: next probe
                 arm.move((x, y, TRANSIT_Z), self.yaw)
                 self._empty_probes += 1
@@ -460,6 +479,30 @@ class BlindExploration(Strategy):
             )
         self.gave_up = self._fruitless >= self.give_up
         return None
+
+    def _slide_plan(self, box, contact, grasp, top: float):
+        """An object touched so near a wall that the grasp, kept inside the walls, lands 2 cm
+        or more off the contact: slide it off the wall by as much (the hook pressing it at the
+        contact, as near as the hand's footprint keeps off the rims), twice at most per raster
+        spot, if it is low. None: grasp it where it is."""
+        move = np.subtract(grasp, contact)
+        distance = float(np.hypot(*move))
+        low = top - box.lower[2] <= SLIDE_MAX_HEIGHT
+        if not self.slide_walls or distance < 0.02 or not low:
+            return None
+        if self._slides.get(self._here, 0) >= 2:
+            return None
+        roll = 0.0 if abs(move[1]) >= abs(move[0]) else 90.0
+        hook = np.array(
+            [HAND_HALF_SPAN, HAND_HALF_WIDTH] if roll == 0.0 else [HAND_HALF_WIDTH, HAND_HALF_SPAN]
+        )
+        lower = np.asarray(box.lower[:2]) + hook + WALL_CLEARANCE
+        upper = np.asarray(box.upper[:2]) - hook - WALL_CLEARANCE
+        press = np.clip(contact, lower, upper)
+        if float(np.hypot(*(press - contact))) > 0.015:  # the press would miss the object
+            return None
+        target = press + move * (1.0 + (SLIDE_MARGIN + SLIDE_STOP) / distance)
+        return (float(press[0]), float(press[1])), (float(target[0]), float(target[1])), roll
 
     def _contact_xy(self, arm: Arm) -> tuple[float, float]:
         """Where the hand touched: the force-weighted tactile centroid of the touching fingers,
@@ -473,6 +516,10 @@ class BlindExploration(Strategy):
         return float(pos[0]), float(pos[1])
 
     def feedback(self, approach: Approach, outcome: Outcome) -> None:
+        if approach.mode == "slide":  # the object moved: look for it here again, a new pass
+            self._empty_probes = 0
+            self._index = max(self._index - 1, 0)
+            return
         if outcome.lifted:
             self._fruitless = 0
             self._empty_probes = 0
@@ -558,14 +605,17 @@ class Vision(Strategy):
 
     def choose(self, points: np.ndarray, box) -> Approach | None:
         """The approach from a depth cloud taken at the view pose (None: no segment left).
-        A random segment among those whose grasp keeps the open fingers inside the walls (any
-        segment when none does)."""
+        A random segment among those whose grasp keeps the open fingers inside the walls and
+        off the neighbours' tops; else among those inside the walls; else any segment, and
+        then a low one is slid off the walls first."""
         segments = box_segments(points, box)
         self.last_segments = segments
         if not segments:
             return None
         grasps = [self._grasp_of(s, box) for s in segments]
-        pool = [g for g in grasps if g[3]] or grasps
+        heights = HeightMap(points, box)
+        clear = [g for g in grasps if g[3] and heights.fingers_clear(g[1], g[2], box)]
+        pool = clear or [g for g in grasps if g[3]] or grasps
         centre, chosen, (x, y), fits = pool[int(self.rng.integers(len(pool)))]
         self._centre = centre
         if not fits and self.slide_walls:
@@ -622,6 +672,49 @@ class Vision(Strategy):
             self._touch.feedback(approach, outcome)
         elif approach.mode != "slide" and not outcome.lifted:
             self._failed.append(self._centre)
+
+
+class HeightMap:
+    """The highest point (m) of a depth cloud per ``cell`` grid cell over the box's inside,
+    its bottom included: where the open fingers would land."""
+
+    def __init__(self, points: np.ndarray, box, cell: float = 0.01) -> None:
+        self.lo = np.asarray(box.lower[:2], dtype=float)
+        self.cell = cell
+        hi = np.asarray(box.upper[:2])
+        inside = points[np.all((points[:, :2] >= self.lo) & (points[:, :2] <= hi), axis=1)]
+        self.top: dict[tuple[int, int], float] = {}
+        for key, z in zip(
+            map(tuple, np.floor((inside[:, :2] - self.lo) / cell).astype(int)),
+            inside[:, 2].tolist(),
+            strict=True,
+        ):
+            if z > self.top.get(key, -np.inf):
+                self.top[key] = z
+
+    def at(self, xy) -> float | None:
+        """The cell's highest point, None where the camera saw nothing."""
+        return self.top.get(tuple(np.floor((np.asarray(xy) - self.lo) / self.cell).astype(int)))
+
+    def fingers_clear(self, segment: Segment, xy, box) -> bool:
+        """Whether the open fingers' columns beside a grasp of ``segment`` centred at ``xy``
+        (each side's fingers, PAD_HALF_OPENING to HAND_HALF_SPAN out along the opposition axis,
+        3 cm to either side across it) are free down to FINGER_DEPTH below its top (or to the
+        bottom, for a lower object): no neighbour's top the fingers would land on. Cells the
+        camera did not see count as free."""
+        a = np.radians(segment.yaw)
+        axis = np.array([np.cos(a), np.sin(a)])
+        cross = np.array([-axis[1], axis[0]])
+        floor = box.lower[2]
+        depth = max(floor + 0.005, segment.top - FINGER_DEPTH) + 0.005
+        centre = np.asarray(xy, dtype=float)
+        for side in (1.0, -1.0):
+            for out in np.linspace(PAD_HALF_OPENING + 0.004, HAND_HALF_SPAN - 0.004, 3):
+                for across in np.linspace(-0.03, 0.03, 7):
+                    h = self.at(centre + side * out * axis + across * cross)
+                    if h is not None and h > depth:
+                        return False
+        return True
 
 
 def _turned(segment: Segment) -> Segment:
@@ -683,7 +776,8 @@ def slide_off_walls(
     half = axis * segment.width / 2 + cross * segment.length / 2  # the object's half extent
     if np.any(np.abs(press - c) > half - 0.005):
         return None
-    return (float(press[0]), float(press[1])), tuple(float(v) for v in press + move), roll
+    target = press + move * (1.0 + SLIDE_STOP / float(np.hypot(*move)))
+    return (float(press[0]), float(press[1])), (float(target[0]), float(target[1])), roll
 
 
 STRATEGIES = {cls.name: cls for cls in (RandomBlind, BlindExploration, Vision)}

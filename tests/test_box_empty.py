@@ -420,3 +420,49 @@ def test_the_slide_moves_a_slab_off_the_wall():
     (segment,) = vision.last_segments
     assert clear_of_walls(segment, box)[1]  # its grasp now fits beside the wall
     env.close()
+
+
+def test_vision_prefers_a_segment_whose_fingers_land_on_the_bottom():
+    """A slab whose open fingers would land on a taller neighbour's top is left for later
+    while others have free space beside them down to the bottom: the height map of the cloud
+    tells where the fingers would land."""
+    from mp_gym.robot.world import Region
+    from mp_gym.strategies import HeightMap, Vision
+
+    box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
+    floor = _slab((0.0, -0.09), (0.13, 0.10), 0.01)
+    free = _slab((-0.05, -0.09), (0.015, 0.04), 0.04)  # 3 cm x 8 cm, fingers close along x
+    hemmed = _slab((0.05, -0.09), (0.015, 0.04), 0.04)
+    neighbour = _slab((0.05 + 0.06, -0.09), (0.008, 0.04), 0.07)  # where a finger goes
+    cloud = np.vstack([floor, free, hemmed, neighbour])
+    segments = {round(float(s.centroid[0]), 2): s for s in box_segments(cloud, box)}
+    heights = HeightMap(cloud, box)
+    assert heights.fingers_clear(segments[-0.05], segments[-0.05].centroid[:2], box)
+    assert not heights.fingers_clear(segments[0.05], segments[0.05].centroid[:2], box)
+    for seed in range(8):
+        approach = Vision(np.random.default_rng(seed)).choose(cloud, box)
+        assert abs(approach.position[0] - 0.05) > 0.03, (seed, approach)  # never the hemmed one
+    alone = np.vstack([floor, hemmed, neighbour[neighbour[:, 1] > 10]])  # no neighbour
+    (segment,) = box_segments(alone, box)
+    assert HeightMap(alone, box).fingers_clear(segment, segment.centroid[:2], box)
+
+
+def test_blind_exploration_slides_a_touched_object_off_the_wall():
+    """An object touched so near a wall that the grasp, kept inside the walls, would land 2 cm
+    or more off the contact is slid off the wall by as much (twice at most per raster spot);
+    a tall one, or one the grasp reaches, is grasped where it is."""
+    from mp_gym.robot.world import Region
+    from mp_gym.strategies import HAND_HALF_WIDTH, SLIDE_STOP, WALL_CLEARANCE, BlindExploration
+
+    box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
+    blind = BlindExploration(np.random.default_rng(0))
+    lo, hi = blind._bounds(box, 90.0)  # the retry turned 90 degrees: fingers towards the wall
+    contact = (0.0, -0.15)  # 4 cm from the -y wall
+    grasp = (0.0, float(np.clip(contact[1], lo[1], hi[1])))
+    press, target, roll = blind._slide_plan(box, contact, grasp, top=0.045)
+    assert roll == 0.0 and press[1] >= box.lower[1] + HAND_HALF_WIDTH + WALL_CLEARANCE - 1e-9
+    assert target[1] - press[1] >= grasp[1] - contact[1] + SLIDE_STOP - 1e-9  # off the wall
+    assert blind._slide_plan(box, contact, grasp, top=0.10) is None  # tall: it would tip
+    assert blind._slide_plan(box, (0.0, -0.09), (0.0, -0.09), top=0.045) is None  # reached
+    blind._slides[blind._here] = 2
+    assert blind._slide_plan(box, contact, grasp, top=0.045) is None  # slid twice here
