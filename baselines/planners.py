@@ -24,6 +24,7 @@ MOVE, TRANSPORT = _P.index(Primitive.MOVE), _P.index(Primitive.TRANSPORT)
 GRASP, RELEASE = _P.index(Primitive.GRASP), _P.index(Primitive.RELEASE)
 FREE, GUARDED = list(Movement).index(Movement.FREE), list(Movement).index(Movement.GUARDED)
 OPEN, CYLINDRICAL = list(Preshape).index(Preshape.OPEN), list(Preshape).index(Preshape.CYLINDRICAL)
+HOOK = list(Preshape).index(Preshape.HOOK)
 
 
 def tilt_of(direction) -> np.ndarray:
@@ -83,7 +84,8 @@ class VisionBoxPlanner:
     (:class:`mp_gym.strategies.Vision`) one primitive per step: from the view pose, segment the
     box's cloud and choose a segment (it remembers failed grasps), then the pick and place of
     :func:`mp_gym.strategies.attempt`: above the segment, down guarded, grasp, lift; if held,
-    carry to the tray, place, release; else release; back up."""
+    carry to the tray, place, release; else release; back up. A segment against a wall that no
+    grasp fits is slid off it instead (:func:`mp_gym.strategies.slide_steps`), then back up."""
 
     def reset(self, env, info) -> None:
         from mp_gym.strategies import Vision
@@ -103,6 +105,7 @@ class VisionBoxPlanner:
             lift,
             lifted_by,
             reach_and_grasp,
+            slide_steps,
         )
 
         u = env.unwrapped
@@ -116,12 +119,16 @@ class VisionBoxPlanner:
         if self.queue:
             action, tag = self.queue.pop(0)
             self.after_lift = tag == "lift"
-            if tag == "up":  # straight up from where the release left the hand
+            if tag == "slid":  # ``info`` is the slide's
+                touched = info.get("event") == "success"
+                self.vision.feedback(self.approach, Outcome(touched=touched, lifted=False))
+                action, tag = self.queue.pop(0)
+            if tag == "up":  # straight up from where the release (or the slide) left the hand
                 x, y = u.robot.arm.tcp_pose()[0][:2]
                 action = {
                     "primitive": MOVE,
                     "position": (x, y, TRANSIT_Z),
-                    "preshape": CYLINDRICAL,
+                    "preshape": HOOK if self.approach.mode == "slide" else CYLINDRICAL,
                     "yaw": self.approach.yaw,
                 }
             return env_action(**action)
@@ -135,6 +142,10 @@ class VisionBoxPlanner:
         self.approach = self.vision.choose(point_cloud(u.robot), u.world.box)
         if self.approach is None:  # the box looks empty; stay (the env ends when it is)
             return env_action(**look, position=np.asarray(view) + [0.0, 0.0, 0.01])
+        if self.approach.mode == "slide":  # off a wall, then look again
+            first, *rest = slide_steps(self.approach)
+            self.queue = [(a, "") for a in rest] + [({}, "slid"), ({}, "up")]
+            return env_action(**first)
         x, y, _ = self.approach.position
         first, *rest = reach_and_grasp(self.approach)
         self.queue = [(a, "") for a in rest] + [(lift(x, y, self.approach.yaw), "lift")]

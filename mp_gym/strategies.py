@@ -825,16 +825,27 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
     return Outcome(touched=bool(touched), lifted=bool(lifted), contact_z=contact, events=events)
 
 
-def slide(arm: Arm, approach: Approach) -> Outcome:
-    """The slide primitive (Eq. 6) on an object's top: the hook preshaped over it, the palm
-    pressed on it and moved to ``slide_to`` within the force band, then up again."""
+def slide_steps(approach: Approach) -> list[dict]:
+    """A "slide" approach's primitives (metres, degrees) up to the slide itself: over the
+    object with the hook preshaped, down guarded, then the slide primitive (Eq. 6): the palm
+    pressed on the object's top and moved to ``slide_to`` within the force band."""
     x, y, top = approach.position
-    yaw = approach.yaw
-    arm.move((x, y, TRANSIT_Z), yaw, preshape=HOOK)
-    # the folded fingers end about at the palm, 6 cm above the tool centre point
-    arm.move((x, y, top + 0.06), yaw, movement=GUARDED, preshape=HOOK)
-    info = arm.step(primitive=SLIDE, position=(*approach.slide_to, top), yaw=yaw)
-    arm.move((*arm.tcp()[:2], TRANSIT_Z), yaw, preshape=HOOK)  # opening would kick it
+    hook = {"primitive": MOVE, "preshape": HOOK, "yaw": approach.yaw}
+    return [
+        {**hook, "position": (x, y, TRANSIT_Z), "movement": FREE},
+        # the folded fingers end about at the palm, 6 cm above the tool centre point
+        {**hook, "position": (x, y, top + 0.06), "movement": GUARDED},
+        {"primitive": SLIDE, "position": (*approach.slide_to, top), "yaw": approach.yaw},
+    ]
+
+
+def slide(arm: Arm, approach: Approach) -> Outcome:
+    """Slide an object (:func:`slide_steps`), then straight up with the hook kept."""
+    *reach, push = slide_steps(approach)
+    for action in reach:
+        arm.step(**action)
+    info = arm.step(**push)
+    arm.move((*arm.tcp()[:2], TRANSIT_Z), approach.yaw, preshape=HOOK)  # opening would kick it
     return Outcome(touched=info["event"] == "success", lifted=False, events=list(info["events"]))
 
 

@@ -466,3 +466,26 @@ def test_blind_exploration_slides_a_touched_object_off_the_wall():
     assert blind._slide_plan(box, (0.0, -0.09), (0.0, -0.09), top=0.045) is None  # reached
     blind._slides[blind._here] = 2
     assert blind._slide_plan(box, contact, grasp, top=0.045) is None  # slid twice here
+
+
+def test_a_pressed_marker_does_not_sink_through_the_box_bottom():
+    """The 15 g marker's contacts are as stiff as the fingers': pressed onto the box bottom at
+    40 N (a fingertip's landing press), it sinks less than 2 mm into it. With MuJoCo's default
+    contact softness, the light thin cylinder went through the 10 mm bottom and stayed under
+    it, in the box for ever (a blind-exploration run ended so)."""
+    import mujoco
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("marker",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    name = u._object_names()[0]
+    info = u.world.object(name)
+    floor = u.world.box.lower[2]
+    u.world.set_object_pose(u.data, name, (0.0, -0.09, floor + 0.009))
+    mujoco.mj_forward(u.model, u.data)
+    u.data.xfrc_applied[info.body_id, 2] = -40.0
+    for _ in range(500):
+        mujoco.mj_step(u.model, u.data)
+    centre = u.world.object_pose(u.data, name)[0][2]
+    assert floor + 0.009 - centre < 0.002, centre
+    env.close()
