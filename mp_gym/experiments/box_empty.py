@@ -228,13 +228,15 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
             np.array(ks) + offsets.get(name, 0.0),
             mean,
             width=0.2,
-            yerr=std,
+            # attempts are not negative: the lower bar stops at zero
+            yerr=[np.minimum(std, mean), std],
             capsize=3,
             label=name.replace("_", " "),
         )
     ax.set_xlabel("objects remaining in the box")
     ax.set_ylabel("attempts per object (mean, std)")
     ax.set_title("Box emptying: attempts vs objects remaining (cf. Fig. 17)")
+    ax.set_ylim(bottom=0)
     ax.invert_xaxis()
     ax.legend()
     fig.tight_layout()
