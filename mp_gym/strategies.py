@@ -492,13 +492,7 @@ class BlindExploration(Strategy):
             return None
         if self._slides.get(self._here, 0) >= 2:
             return None
-        roll = 0.0 if abs(move[1]) >= abs(move[0]) else 90.0
-        hook = np.array(
-            [HAND_HALF_SPAN, HAND_HALF_WIDTH] if roll == 0.0 else [HAND_HALF_WIDTH, HAND_HALF_SPAN]
-        )
-        lower = np.asarray(box.lower[:2]) + hook + WALL_CLEARANCE
-        upper = np.asarray(box.upper[:2]) - hook - WALL_CLEARANCE
-        press = np.clip(contact, lower, upper)
+        roll, press = hook_press(contact, move, box)
         if float(np.hypot(*(press - contact))) > 0.015:  # the press would miss the object
             return None
         target = press + move * (1.0 + (SLIDE_MARGIN + SLIDE_STOP) / distance)
@@ -744,16 +738,27 @@ def clear_of_walls(segment: Segment, box) -> tuple[tuple[float, float], bool]:
     return (float(c[0]), float(c[1])), bool(abs(shift) <= room)
 
 
+def hook_press(point, move, box) -> tuple[float, np.ndarray]:
+    """The hand's roll for sliding an object by ``move`` (its long side along the wall the
+    object moves off) and the press point nearest ``point`` where the hook's footprint (that
+    of the open hand: the folded fingers' proximal links reach as far) stays WALL_CLEARANCE
+    off the walls' rims."""
+    roll = 0.0 if abs(move[1]) >= abs(move[0]) else 90.0
+    half = [HAND_HALF_SPAN, HAND_HALF_WIDTH] if roll == 0.0 else [HAND_HALF_WIDTH, HAND_HALF_SPAN]
+    margin = np.array(half) + WALL_CLEARANCE
+    lower, upper = np.asarray(box.lower[:2]) + margin, np.asarray(box.upper[:2]) - margin
+    return roll, np.clip(np.asarray(point, dtype=float), lower, upper)
+
+
 def slide_off_walls(
     segment: Segment, box
 ) -> tuple[tuple[float, float], tuple[float, float], float] | None:
     """How to slide a segment the open hand does not fit beside off the walls: where the hook
     presses its top, where the press point goes (the object's centre moved so far that its
     grasp across its narrow axis fits) and the hand's roll (its long side along the wall the
-    object moves off). The press point keeps the hand's footprint (that of the open hand:
-    the folded fingers' proximal links reach as far) WALL_CLEARANCE off the walls' rims and
-    5 mm inside the object's top as the camera sees it. None when the object is clear of the
-    walls already, or too close to them to press its top."""
+    object moves off): :func:`hook_press`, and 5 mm inside the object's top as the camera sees
+    it. None when the object is clear of the walls already, or too close to them to press its
+    top."""
     c = np.asarray(segment.centroid[:2], dtype=float)
     a = np.radians(segment.yaw)
     axis = np.abs([np.cos(a), np.sin(a)])
@@ -765,14 +770,7 @@ def slide_off_walls(
     move = target - c
     if float(np.hypot(*move)) < 0.01:
         return None
-    roll = 0.0 if abs(move[1]) >= abs(move[0]) else 90.0
-    hook = (
-        np.array(
-            [HAND_HALF_SPAN, HAND_HALF_WIDTH] if roll == 0.0 else [HAND_HALF_WIDTH, HAND_HALF_SPAN]
-        )
-        + WALL_CLEARANCE
-    )
-    press = np.clip(c, lower + hook, upper - hook)
+    roll, press = hook_press(c, move, box)
     half = axis * segment.width / 2 + cross * segment.length / 2  # the object's half extent
     if np.any(np.abs(press - c) > half - 0.005):
         return None
