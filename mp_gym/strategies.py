@@ -209,8 +209,6 @@ class Segment:
     width: float  # extent (m) of its points along that opposition axis
     count: int
     length: float = 0.0  # extent (m) across it, along the footprint's major axis
-    #: indices of its points in the cloud it was segmented from
-    index: np.ndarray | None = field(default=None, compare=False, repr=False)
 
 
 def box_segments(
@@ -242,8 +240,7 @@ def box_segments(
         [box.lower[0] + wall_margin, box.lower[1] + wall_margin, box.lower[2] + floor_margin]
     )
     hi = np.array([box.upper[0] - wall_margin, box.upper[1] - wall_margin, height])
-    inside = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=1))
-    pts = points[inside]
+    pts = points[np.all((points >= lo) & (points <= hi), axis=1)]
     if len(pts) == 0:
         return []
     ij = np.floor((pts[:, :2] - lo[:2]) / cell).astype(int)
@@ -295,15 +292,7 @@ def box_segments(
         width = float(along.max() - along.min()) + cell / 2
         length = float(across.max() - across.min()) + cell / 2
         found.append(
-            Segment(
-                group.mean(axis=0),
-                float(group[:, 2].max()),
-                yaw,
-                width,
-                len(index),
-                length,
-                inside[index],
-            )
+            Segment(group.mean(axis=0), float(group[:, 2].max()), yaw, width, len(index), length)
         )
     return found
 

@@ -387,23 +387,16 @@ def test_slide_off_walls_plans_a_press_the_hook_fits():
     assert slide_off_walls(marker, box) is None
 
 
-def test_the_slide_moves_a_slab_off_the_wall():
+def test_the_slide_moves_a_slab_off_the_wall(speaker_at_wall):
     """The slide primitive with the hook on a speaker lying flat against the -y wall moves it
     off the wall (contact friction, the palm pressing within the force band), and the vision
     strategy then grasps it where it could not before."""
-    import mujoco
-
     from mp_gym.strategies import Vision, clear_of_walls, slide
 
-    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("speaker",))
-    env.reset(seed=0)
+    env, _, _ = speaker_at_wall
     u = env.unwrapped
     name = u._object_names()[0]
     box = u.world.box
-    u.world.set_object_pose(u.data, name, (0.04, box.lower[1] + 0.028, box.lower[2] + 0.0175))
-    mujoco.mj_forward(u.model, u.data)
-    for _ in range(250):
-        mujoco.mj_step(u.model, u.data)
     before = u.world.object_pose(u.data, name)[0]
     arm = Arm(env)
     vision = Vision(np.random.default_rng(0))
@@ -419,7 +412,6 @@ def test_the_slide_moves_a_slab_off_the_wall():
     assert grasp.mode == "above"
     (segment,) = vision.last_segments
     assert clear_of_walls(segment, box)[1]  # its grasp now fits beside the wall
-    env.close()
 
 
 def test_vision_prefers_a_segment_whose_fingers_land_on_the_bottom():

@@ -39,21 +39,12 @@ def test_grasp_planner_lifts_the_can():
     env.close()
 
 
-def test_vision_box_planner_slides_a_slab_off_the_wall_then_grasps_it():
+def test_vision_box_planner_slides_a_slab_off_the_wall_then_grasps_it(speaker_at_wall):
     """A speaker lying flat against the -y wall, no grasp fits beside it: the planner slides it
     off the wall (hook, slide primitive), looks again, and takes it out."""
-    import mujoco
     from planners import VisionBoxPlanner
 
-    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("speaker",))
-    obs, info = env.reset(seed=0)
-    u = env.unwrapped
-    name = u._object_names()[0]
-    box = u.world.box
-    u.world.set_object_pose(u.data, name, (0.04, box.lower[1] + 0.028, box.lower[2] + 0.0175))
-    mujoco.mj_forward(u.model, u.data)
-    for _ in range(250):
-        mujoco.mj_step(u.model, u.data)
+    env, obs, info = speaker_at_wall
     planner = VisionBoxPlanner()
     planner.reset(env, info)
     primitives = []
@@ -66,4 +57,3 @@ def test_vision_box_planner_slides_a_slab_off_the_wall_then_grasps_it():
     assert 4 in primitives  # the slide
     assert primitives.index(4) < primitives.index(5)  # before the first grasp
     assert info["in_box"] == 0
-    env.close()
