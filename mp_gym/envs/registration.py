@@ -8,7 +8,9 @@ import gymnasium
 _ROBOTS = {"Tombatossals": "tombatossals", "Melfa": "melfa"}
 _TASKS = {
     # task: (entry point, max_episode_steps)
-    "BoxEmpty": ("mp_gym.envs.tasks:BoxEmptyEnv", 60),
+    # BoxEmpty: the experiments' vision strategy needs 2.56 attempts per object of about 9
+    # primitives each (baselines/results/box_empty.md): ~115 for 5 objects, and 150 leaves room
+    "BoxEmpty": ("mp_gym.envs.tasks:BoxEmptyEnv", 150),
     "GraspRobustness": ("mp_gym.envs.tasks:GraspRobustnessEnv", 8),
     "PushPick": ("mp_gym.envs.tasks:PushPickEnv", 20),
 }

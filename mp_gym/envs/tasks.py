@@ -50,7 +50,7 @@ class BoxEmptyEnv(PrimitiveEnv):
     reward      +1 per object newly resting in the tray and out of the hand; -primitive_cost
                 per primitive (``info["reward_terms"]`` holds both; they sum to the reward)
     terminated  no object is left in the box
-    truncated   by the registration's ``max_episode_steps`` (60)
+    truncated   by the registration's ``max_episode_steps`` (150)
     ==========  ============================================================================
 
     Args:
