@@ -57,10 +57,9 @@ class Trained:
         self.deterministic = not stochastic
 
     def make_env(self, env_id: str):
-        import gymnasium as gym
-        from train import wrap
+        from train import task_env, wrap
 
-        return wrap(gym.make(env_id), self.algo)
+        return wrap(task_env(env_id), self.algo)
 
     def reset(self, env, info) -> None:
         pass
@@ -82,10 +81,9 @@ class Random:
     """Uniform over the Dict action space, the primitive drawn among the unmasked ones."""
 
     def make_env(self, env_id: str):
-        import gymnasium as gym
-        from train import TaskOutcome
+        from train import task_env
 
-        return TaskOutcome(gym.make(env_id))
+        return task_env(env_id)
 
     def reset(self, env, info) -> None:
         seed = int(self.seed)
@@ -106,10 +104,9 @@ class Scripted:
         self.planner = planner_for(env_id)
 
     def make_env(self, env_id: str):
-        import gymnasium as gym
-        from train import TaskOutcome
+        from train import task_env
 
-        return TaskOutcome(gym.make(env_id))
+        return task_env(env_id)
 
     def reset(self, env, info) -> None:
         self.planner.reset(env, info)

@@ -1,13 +1,15 @@
 """Scripted planners over the Dict primitive action, the reference for the learners.
 
 Both act on the unwrapped env's Dict action (``env.unwrapped.step``-compatible dicts) and read only
-what a real system has: the task's vision estimate (``info["approach"]``), the depth point cloud
-(:mod:`mp_gym.perception`), the abstract events of the last primitive and the grasp detector.
+what a real system has: the task's vision estimate (``info["approach"]``), the depth camera's grasp
+proposal (:class:`mp_gym.wrappers.VisionProposal`, the same one the learners observe), the
+abstract events of the last primitive and the grasp detector.
 
 * :class:`GraspPlanner` (GraspRobustness): move to the estimated approach (its tilt recovered from
   the estimated direction, its yaw), grasp, transport 15 cm up.
-* :class:`VisionBoxPlanner` (BoxEmpty): the experiments' vision strategy of Sec. 5.2
-  (:class:`mp_gym.strategies.Vision`) and their pick and place loop, one primitive per step.
+* :class:`VisionBoxPlanner` (BoxEmpty, on an env wrapped in ``VisionProposal``): the experiments'
+  vision strategy of Sec. 5.2 (:class:`mp_gym.strategies.Vision`) and their pick and place loop,
+  one primitive per step.
 
 A planner is ``reset(env, info)`` then ``act(env, obs, info) -> dict`` once per step.
 """
@@ -80,28 +82,31 @@ class GraspPlanner:
 
 
 class VisionBoxPlanner:
-    """BoxEmpty with the depth camera: the experiments' vision strategy
-    (:class:`mp_gym.strategies.Vision`) one primitive per step: from the view pose, segment the
-    box's cloud and choose a segment (it remembers failed grasps), then the pick and place of
-    :func:`mp_gym.strategies.attempt`: above the segment, down guarded, grasp, lift; if held,
-    carry to the tray, place, release; else release; back up. A segment against a wall that no
-    grasp fits is slid off it instead (:func:`mp_gym.strategies.slide_steps`), then back up."""
+    """BoxEmpty with the depth camera: the experiments' vision strategy one primitive per step.
+
+    The perception and its memory of failed grasps are the env's
+    :class:`mp_gym.wrappers.VisionProposal` (the learners see the same proposal in their
+    observation); this planner sequences the pick and place of :func:`mp_gym.strategies.attempt`
+    around it: to the view pose, above the proposal, down guarded, grasp, lift; if held, carry to
+    the tray, place, release; else release; back up. Unlike the experiments' loop, a grasp that
+    did not end stable is not lifted (such a lift never held: the fingers did not close stable),
+    which saves a primitive per miss. A proposal to slide an object off a wall is executed with
+    :func:`mp_gym.strategies.slide_steps`, then back up and look again."""
 
     def reset(self, env, info) -> None:
-        from mp_gym.strategies import Vision
-
-        self.vision = Vision(np.random.default_rng(0))
-        self.queue: list[tuple[dict, str]] = []
+        # (action, what to decide after its step: "grasp", "lift" or None); the action "up" is
+        # made when its turn comes (from where the hand is then)
+        self.queue: list[tuple[dict | str, str | None]] = []
+        self.decide: str | None = None
         self.approach = None
-        self.after_lift = False
 
     def act(self, env, obs, info) -> dict:
         from mp_gym.strategies import (
             TRANSIT_Z,
             VIEW_POSE,
-            Outcome,
             deliver,
             env_action,
+            grasped_by,
             lift,
             lifted_by,
             reach_and_grasp,
@@ -109,46 +114,37 @@ class VisionBoxPlanner:
         )
 
         u = env.unwrapped
-        if self.after_lift:  # ``info`` is the lift's
-            self.after_lift = False
-            lifted = lifted_by(info)
-            self.vision.feedback(self.approach, Outcome(touched=True, lifted=lifted))
-            yaw = self.approach.yaw
-            self.queue = [(a, "") for a in deliver(yaw)] if lifted else []
-            self.queue += [({"primitive": RELEASE}, ""), ({}, "up")]
+        a = self.approach
+        release = [({"primitive": RELEASE}, None), ("up", None)]
+        if self.decide == "grasp":  # ``info`` is the grasp's
+            held = grasped_by(env, info)
+            self.queue = [(lift(*a.position[:2], a.yaw), "lift")] if held else release
+        elif self.decide == "lift":  # ``info`` is the lift's
+            carry = [(d, None) for d in deliver(a.yaw)] if lifted_by(info) else []
+            self.queue = carry + release
+        self.decide = None
         if self.queue:
-            action, tag = self.queue.pop(0)
-            self.after_lift = tag == "lift"
-            if tag == "slid":  # ``info`` is the slide's
-                touched = info.get("event") == "success"
-                self.vision.feedback(self.approach, Outcome(touched=touched, lifted=False))
-                action, tag = self.queue.pop(0)
-            if tag == "up":  # straight up from where the release (or the slide) left the hand
+            action, self.decide = self.queue.pop(0)
+            if action == "up":  # straight up from where the release (or the slide) left it
                 x, y = u.robot.arm.tcp_pose()[0][:2]
-                action = {
-                    "primitive": MOVE,
-                    "position": (x, y, TRANSIT_Z),
-                    "preshape": HOOK if self.approach.mode == "slide" else CYLINDRICAL,
-                    "yaw": self.approach.yaw,
-                }
+                preshape = HOOK if a.mode == "slide" else CYLINDRICAL
+                action = {"primitive": MOVE, "position": (x, y, TRANSIT_Z), "preshape": preshape}
+                action["yaw"] = a.yaw
             return env_action(**action)
         view, roll = VIEW_POSE
         look = {"primitive": MOVE, "movement": FREE, "preshape": CYLINDRICAL, "yaw": roll}
-        tcp = np.asarray(u.robot.arm.tcp_pose()[0])
-        if np.linalg.norm(tcp - np.asarray(view)) > 0.03:
+        if not env.get_wrapper_attr("looked"):
             return env_action(**look, position=view)
-        from mp_gym.perception import point_cloud
-
-        self.approach = self.vision.choose(point_cloud(u.robot), u.world.box)
-        if self.approach is None:  # the box looks empty; stay (the env ends when it is)
+        self.approach = a = env.get_wrapper_attr("proposal")
+        if a is None:  # the box looks empty; look again (the env ends when it is)
             return env_action(**look, position=np.asarray(view) + [0.0, 0.0, 0.01])
-        if self.approach.mode == "slide":  # off a wall, then look again
-            first, *rest = slide_steps(self.approach)
-            self.queue = [(a, "") for a in rest] + [({}, "slid"), ({}, "up")]
+        if a.mode == "slide":  # off a wall, then back up and look again
+            first, *rest = slide_steps(a)
+            self.queue = [(s, None) for s in rest] + [("up", None)]
             return env_action(**first)
-        x, y, _ = self.approach.position
-        first, *rest = reach_and_grasp(self.approach)
-        self.queue = [(a, "") for a in rest] + [(lift(x, y, self.approach.yaw), "lift")]
+        first, *rest = reach_and_grasp(a)
+        self.queue = [(s, None) for s in rest]
+        self.queue[-1] = (self.queue[-1][0], "grasp")
         return env_action(**first)
 
 

@@ -22,9 +22,13 @@ row per finished training episode: timesteps, success, return, length, removed) 
 end of a rollout, so a run fits a wall-time budget on a shared machine (run.json says so).
 
 ``--bc-episodes N`` (hybrid_ppo) warm-starts the policy from the scripted planner
-(:func:`planners.planner_for`): N planner episodes are recorded through the same wrappers, the
-policy is fitted to their actions by maximum likelihood and its value head to their returns
-(:func:`behaviour_cloning`), then PPO trains on as usual. Their wall time counts in the run's.
+(:func:`planners.planner_for`): N planner episodes are recorded through the same wrappers (split
+over ``--n-envs`` processes), the policy is fitted to their actions by maximum likelihood and its
+value head to their returns (:func:`behaviour_cloning`), then PPO trains on as usual. Their wall
+time counts in the run's.
+
+Every policy sees the env of :func:`task_env`; for BoxEmpty that is the blind observation plus
+the vision strategy's grasp proposal (:class:`mp_gym.wrappers.VisionProposal`).
 """
 
 from __future__ import annotations
@@ -119,11 +123,22 @@ class DiscretePrimitiveAction(gym.ActionWrapper):
         return np.concatenate([self.env.unwrapped.action_masks(), np.ones(rest, dtype=bool)])
 
 
+def task_env(env_id: str, **kwargs) -> gym.Env:
+    """The registered env as every policy here sees it (trained, random and scripted), with the
+    outcome info (:class:`TaskOutcome`). BoxEmpty: the blind observation (proprioception, F/T,
+    tactile, the last event) plus the vision strategy's grasp proposal
+    (:class:`mp_gym.wrappers.VisionProposal`), no privileged object poses."""
+    from mp_gym.wrappers import VisionProposal
+
+    if env_id.startswith("BoxEmpty"):
+        return TaskOutcome(VisionProposal(gym.make(env_id, observation_mode="blind", **kwargs)))
+    return TaskOutcome(gym.make(env_id, **kwargs))
+
+
 def wrap(env: gym.Env, algo: str) -> gym.Env:
-    """The task env made ready for ``algo`` (the outcome info added first)."""
+    """A :func:`task_env` made ready for ``algo``."""
     from mp_gym.wrappers import FlattenPrimitiveAction
 
-    env = TaskOutcome(env)
     if algo in ("ppo", "sac"):
         return FlattenPrimitiveAction(env)
     if algo == "maskable_ppo":
@@ -142,7 +157,7 @@ def make_env(env_id: str, algo: str, seed: int, rank: int, env_kwargs: dict | No
         import mp_gym  # noqa: F401  (registers the envs)
 
         torch.set_num_threads(1)
-        env = wrap(gym.make(env_id, **(env_kwargs or {})), algo)
+        env = wrap(task_env(env_id, **(env_kwargs or {})), algo)
         env.reset(seed=seed + 1000 * rank)
         env.action_space.seed(seed + 1000 * rank)
         return env
@@ -243,43 +258,64 @@ def load_model(algo: str, path):
 # -- a warm start from the scripted planner --------------------------------------------------------
 
 
-def planner_demonstrations(env_id: str, episodes: int, seed: int, gamma: float) -> dict:
-    """Run the scripted planner (:func:`planners.planner_for`) through the hybrid wrappers and
-    record, per step, the observation dict, the action as the policy stores it and the discounted
-    return from that step. Seeds ``seed + i``; returns arrays and the planner's success rate."""
+def _planner_episodes(env_id: str, seeds: list[int], gamma: float) -> dict:
+    """One worker's share of :func:`planner_demonstrations`."""
     from hybrid_ppo import HybridActionVector
     from planners import planner_for
 
     import mp_gym  # noqa: F401  (registers the envs)
 
-    env = wrap(gym.make(env_id), "hybrid_ppo")
+    env = wrap(task_env(env_id), "hybrid_ppo")
     planner = planner_for(env_id)
-    obs_rows, mask_rows, actions, returns, successes = [], [], [], [], []
-    for i in range(episodes):
-        obs, info = env.reset(seed=seed + i)
+    rows = {"observation": [], "action_mask": [], "actions": [], "returns": [], "successes": []}
+    for seed in seeds:
+        obs, info = env.reset(seed=seed)
         planner.reset(env, info)
         rewards = []
         done = False
         while not done:
             action = HybridActionVector.encode(planner.act(env, obs, info))
-            obs_rows.append(obs["observation"])
-            mask_rows.append(obs["action_mask"])
-            actions.append(action)
+            rows["observation"].append(obs["observation"])
+            rows["action_mask"].append(obs["action_mask"])
+            rows["actions"].append(action)
             obs, reward, terminated, truncated, info = env.step(action)
             rewards.append(float(reward))
             done = terminated or truncated
-        successes.append(bool(info.get("is_success", False)))
+        rows["successes"].append(bool(info.get("is_success", False)))
         g, back = 0.0, []
         for r in reversed(rewards):
             g = r + gamma * g
             back.append(g)
-        returns.extend(reversed(back))
+        rows["returns"].extend(reversed(back))
     env.close()
+    return rows
+
+
+def planner_demonstrations(
+    env_id: str, episodes: int, seed: int, gamma: float, workers: int = 1
+) -> dict:
+    """Run the scripted planner (:func:`planners.planner_for`) through the hybrid wrappers and
+    record, per step, the observation dict, the action as the policy stores it and the discounted
+    return from that step. Seeds ``seed + i``, split over ``workers`` processes; returns arrays
+    and the planner's success rate."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    seeds = [seed + i for i in range(episodes)]
+    shares = [seeds[k::workers] for k in range(workers) if seeds[k::workers]]
+    if len(shares) > 1:
+        with ProcessPoolExecutor(len(shares), mp_context=get_context("spawn")) as pool:
+            n = len(shares)
+            parts = list(pool.map(_planner_episodes, [env_id] * n, shares, [gamma] * n))
+    else:
+        parts = [_planner_episodes(env_id, seeds, gamma)]
+    merged = {k: [v for part in parts for v in part[k]] for k in parts[0]}
+    successes = merged.pop("successes")
     return {
-        "observation": np.asarray(obs_rows, np.float32),
-        "action_mask": np.asarray(mask_rows, np.float32),
-        "actions": np.asarray(actions, np.float32),
-        "returns": np.asarray(returns, np.float32),
+        "observation": np.asarray(merged["observation"], np.float32),
+        "action_mask": np.asarray(merged["action_mask"], np.float32),
+        "actions": np.asarray(merged["actions"], np.float32),
+        "returns": np.asarray(merged["returns"], np.float32),
         "success_rate": float(np.mean(successes)) if successes else 0.0,
     }
 
@@ -287,8 +323,8 @@ def planner_demonstrations(env_id: str, episodes: int, seed: int, gamma: float) 
 def behaviour_cloning(model, venv, demos: dict, *, epochs: int, lr: float = 1e-3) -> dict:
     """Fit the hybrid policy to the planner's actions (maximum likelihood of the stored action
     under the masked hybrid distribution) and its value head to their discounted returns, after
-    seeding the observation statistics with the demonstrations' observations. PPO then goes on
-    from this policy."""
+    seeding the observation statistics with the demonstrations' observations (:func:`main` keeps
+    them fixed from then on). PPO then goes on from this policy."""
     import torch as th
 
     venv.obs_rms["observation"].update(demos["observation"].astype(np.float64))
@@ -436,8 +472,13 @@ def main(argv=None) -> dict:
         if args.algo != "hybrid_ppo":
             raise SystemExit("--bc-episodes: only with --algo hybrid_ppo")
         gamma = {**HYPERS[args.algo], **overrides}["gamma"]
-        demos = planner_demonstrations(args.env, args.bc_episodes, 100_000 + args.seed, gamma)
+        demos = planner_demonstrations(
+            args.env, args.bc_episodes, 100_000 + args.seed, gamma, workers=args.n_envs
+        )
         bc = behaviour_cloning(model, venv, demos, epochs=args.bc_epochs)
+        # the clone was fitted to observations normalised with the demonstrations' statistics:
+        # keep them, so that PPO starts from (and stays measured against) the same inputs
+        venv.training = False
         bc.update(
             episodes=args.bc_episodes,
             planner_success_rate=round(demos["success_rate"], 3),

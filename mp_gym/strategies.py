@@ -160,6 +160,13 @@ def lifted_by(info: dict) -> bool:
     return info.get("event") == "success" and "grasp_stable" in info.get("events", ())
 
 
+def grasped_by(env, info: dict) -> bool:
+    """Whether a grasp's step closed stable (the detector, or a ``grasp_stable`` on the way); a
+    lift after one that did not never held in the BoxEmpty planner's runs."""
+    stable = env.unwrapped.factory.detector.stable()
+    return bool(stable or "grasp_stable" in info.get("events", ()))
+
+
 class Arm:
     """The env primitives of Fig. 14 for one env (``env.unwrapped`` of BoxEmpty)."""
 

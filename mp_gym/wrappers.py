@@ -48,3 +48,125 @@ class FlattenPrimitiveAction(gym.ActionWrapper):
 
     def action_masks(self) -> np.ndarray:
         return self.env.unwrapped.action_masks()
+
+
+class VisionProposal(gym.Wrapper):
+    """BoxEmpty: the experiments' vision strategy as a perception front end for a learner.
+
+    After every step that leaves the tool centre point at the view pose
+    (:data:`mp_gym.strategies.VIEW_POSE`, within 3 cm), the head depth camera's cloud is
+    segmented and one grasp proposed (:meth:`mp_gym.strategies.Vision.choose`: a top grasp over a
+    segment, or a slide off a wall); the strategy remembers what it sensed of the proposal's
+    outcome, as in the experiments: a grasp that did not end stable, or whose lift (a transport
+    right after the grasp) did not end held, is a miss there. The proposal is appended to the
+    observation (:data:`FEATURES`), in the action's normalised units, so that a policy copies
+    numbers rather than converting them; the policy chooses the primitives and their
+    parameters. Nothing here reads the simulator's ground truth.
+
+    The wrapped env must have a flat observation (``observation_mode`` ``blind`` or ``state``).
+    """
+
+    #: Names of the appended entries: the flags, the proposal (zeros without one), the last two
+    #: primitives one-hot (last ``none`` at the episode's start).
+    FEATURES: ClassVar[tuple[str, ...]] = (
+        "proposal",
+        "looks_empty",
+        "slide",
+        "x",
+        "y",
+        "z",
+        "yaw",
+        "slide_x",
+        "slide_y",
+        "slide_z",
+        *(f"last_{p.value}" for p in PRIMITIVE_LIST),
+        "last_none",
+        *(f"before_{p.value}" for p in PRIMITIVE_LIST),
+        "before_none",
+    )
+
+    def __init__(self, env: gym.Env, seed: int = 0) -> None:
+        super().__init__(env)
+        base = env.observation_space
+        if not isinstance(base, spaces.Box) or len(base.shape) != 1:
+            raise ValueError(
+                f"VisionProposal needs a flat Box observation, got {base}; "
+                "valid: observation_mode='blind' or 'state'"
+            )
+        n = base.shape[0] + len(self.FEATURES)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (n,), np.float64)
+        self.seed = seed
+        self._clear()
+
+    def _clear(self) -> None:
+        from mp_gym.strategies import Vision
+
+        self.vision = Vision(np.random.default_rng(self.seed))
+        self.proposal = None  # the Approach of the last look (mp_gym.strategies.Approach)
+        self.looked = False  # the last step ended with a look
+        self.looks_empty = False
+        self._pending = False  # the proposal's outcome not yet fed back
+        self._history: tuple[str | None, str | None] = (None, None)
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self._clear()
+        return self._observe(obs), info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self._after(info)
+        self._history = (info["primitive"], self._history[0])
+        return self._observe(obs), reward, terminated, truncated, info
+
+    def _after(self, info: dict) -> None:
+        from mp_gym.perception import point_cloud
+        from mp_gym.strategies import VIEW_POSE, Outcome, grasped_by, lifted_by
+
+        u = self.env.unwrapped
+        primitive = info["primitive"]
+        self.looked = False
+        if primitive == "move":
+            tcp = u.robot.arm.tcp_pose()[0]
+            if np.linalg.norm(tcp - np.asarray(VIEW_POSE[0])) <= 0.03:
+                self.proposal = self.vision.choose(point_cloud(u.robot), u.world.box)
+                self.looked, self.looks_empty = True, self.proposal is None
+                self._pending = self.proposal is not None
+            return
+        if not self._pending:
+            return
+        lifted = None
+        if primitive == "grasp" and not grasped_by(u, info):
+            lifted = False  # its lift cannot hold (the fingers did not close stable)
+        elif primitive == "transport" and self._history[0] == "grasp":
+            lifted = lifted_by(info)
+        elif primitive == "slide":
+            self.vision.feedback(
+                self.proposal, Outcome(touched=info["event"] == "success", lifted=False)
+            )
+            self._pending = False
+        if lifted is not None:
+            self.vision.feedback(self.proposal, Outcome(touched=True, lifted=lifted))
+            self._pending = False
+
+    def features(self) -> np.ndarray:
+        """The appended entries (:data:`FEATURES`) now."""
+        from mp_gym.envs.spaces import MAX_YAW_DEG, to_normalised
+
+        f = np.zeros(len(self.FEATURES))
+        f[1] = self.looks_empty
+        a = self.proposal
+        if a is not None:
+            f[0], f[2] = 1.0, a.mode == "slide"
+            f[3:6] = to_normalised(np.asarray(a.position, dtype=float))
+            f[6] = np.clip(-a.yaw / MAX_YAW_DEG, -1.0, 1.0)  # the env's yaw (env_action)
+            if a.slide_to is not None:
+                f[7:10] = to_normalised(np.array([*a.slide_to, a.position[2]], dtype=float))
+        n = len(PRIMITIVE_LIST) + 1
+        for k, name in enumerate(self._history):
+            i = [p.value for p in PRIMITIVE_LIST].index(name) if name else n - 1
+            f[10 + k * n + i] = 1.0
+        return f
+
+    def _observe(self, obs) -> np.ndarray:
+        return np.concatenate([np.asarray(obs, dtype=np.float64), self.features()])

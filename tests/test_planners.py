@@ -6,6 +6,7 @@ from pathlib import Path
 import gymnasium as gym
 
 import mp_gym  # noqa: F401  (registers the envs)
+from mp_gym.wrappers import VisionProposal
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "baselines"))
 
@@ -23,7 +24,7 @@ def _run(env, planner, steps: int) -> dict:
 def test_vision_box_planner_takes_a_can_out_of_the_box():
     from planners import VisionBoxPlanner
 
-    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",))
+    env = VisionProposal(gym.make("BoxEmpty-Tombatossals-v0", objects=("can",)))
     info = _run(env, VisionBoxPlanner(), 30)
     assert info["in_box"] == 0  # the episode ends as the can leaves the box, held over the tray
     assert env.unwrapped.factory.detector.stable()
@@ -45,6 +46,7 @@ def test_vision_box_planner_slides_a_slab_off_the_wall_then_grasps_it(speaker_at
     from planners import VisionBoxPlanner
 
     env, obs, info = speaker_at_wall
+    env = VisionProposal(env)  # the vision strategy, looking from the first view on
     planner = VisionBoxPlanner()
     planner.reset(env, info)
     primitives = []

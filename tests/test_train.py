@@ -120,3 +120,32 @@ def test_behaviour_cloning_copies_the_planner(tmp_path):
         batch = {k: th.as_tensor(np.asarray(v, np.float32)) for k, v in obs.items()}
         chosen = model.policy.get_distribution(batch).mode()
     np.testing.assert_array_equal(chosen[:, 0].numpy(), demos["actions"][:, 0])
+
+
+def test_the_box_task_env_senses_no_object_poses_and_carries_the_vision_proposal():
+    import gymnasium as gym
+    import train
+
+    from mp_gym.wrappers import VisionProposal
+
+    env = train.task_env("BoxEmpty-Tombatossals-v0")
+    blind = gym.make("BoxEmpty-Tombatossals-v0", observation_mode="blind")
+    n = blind.observation_space.shape[0] + len(VisionProposal.FEATURES)
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (n,) and "removed" in info
+    env.close()
+    blind.close()
+
+
+def test_planner_demonstrations_split_over_workers_are_the_serial_ones():
+    import train
+
+    serial = train.planner_demonstrations(ENV, 3, 100_000, 0.95)
+    split = train.planner_demonstrations(ENV, 3, 100_000, 0.95, workers=2)
+
+    # the seeds are split 0, 2 | 1: the same rows in another order
+    def rows(demos):
+        return sorted(map(tuple, np.c_[demos["observation"], demos["actions"]].round(5)))
+
+    assert len(serial["actions"]) == len(split["actions"])
+    assert rows(serial) == rows(split)
