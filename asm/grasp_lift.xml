@@ -28,7 +28,7 @@
   <transition origin="approach" destination="preshape_hand"><success/></transition>
   <transition origin="preshape_hand" destination="grasp_object"><success/></transition>
   <transition origin="grasp_object" destination="lift_object"><success/><grasp_stable/></transition>
-  <transition origin="grasp_object" destination="fail_end"><success/></transition>
+  <transition origin="grasp_object" destination="fail_end"><grasp_lost/></transition>
   <transition origin="lift_object" destination="success_end"><success/><grasp_stable/></transition>
   <transition origin="lift_object" destination="fail_end"><grasp_lost/></transition>
 </statemachine>

@@ -45,7 +45,7 @@
   <transition origin="approach" destination="pregrasp"><success/></transition>
   <transition origin="pregrasp" destination="grasp"><success/></transition>
   <transition origin="grasp" destination="lift"><success/><grasp_stable/></transition>
-  <transition origin="grasp" destination="fail_end"><success/></transition>
+  <transition origin="grasp" destination="fail_end"><grasp_lost/></transition>
   <transition origin="lift" destination="carry"><success/><grasp_stable/></transition>
   <transition origin="lift" destination="fail_end"><grasp_lost/></transition>
   <transition origin="carry" destination="put_down"><success/><grasp_stable/></transition>

@@ -29,14 +29,20 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from mp_gym.asm import load_asm
 
     asm = load_asm(args.file)
-    if args.embodiment:
+    bindings = _parse_set(args.set)
+    # parameters without a default nor a --set value are bound at run time: checked here at a
+    # placeholder, so that the rest of the plan is still translated
+    unbound = [p.name for p in asm.parameters if p.default is None and p.name not in bindings]
+    if args.embodiment is not None:
         from mp_gym.embodiments import check_translatable
 
-        check_translatable(asm, args.embodiment)
-    target = f" for {args.embodiment}" if args.embodiment else ""
+        placeholders = dict.fromkeys(unbound, (0.0, 0.0, 0.1))
+        check_translatable(asm, args.embodiment, {**placeholders, **bindings})
+    target = f" for {args.embodiment}" if args.embodiment is not None else ""
     print(
         f"{args.file}: ok: '{asm.name}', {len(asm.states)} states, "
         f"{len(asm.transitions)} transitions{target}"
+        + (f"; bind at run time: {', '.join(unbound)} (--set NAME=x,y,z)" if unbound else "")
     )
     return EXIT_OK
 
@@ -143,24 +149,52 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 
 def _cmd_experiment(args: argparse.Namespace) -> int:
-    from mp_gym.experiments.runner import run_experiment
+    import shlex
 
-    summary, files = run_experiment(
-        args.name,
-        trials=args.trials,
-        workers=args.workers,
-        seed=args.seed,
-        out=args.out,
-        backend=args.backend,
-        address=args.address,
-        progress=not args.quiet,
-    )
-    for path in files:
-        print(f"wrote {path}")
-    print(
-        f"{args.name}: {summary.get('headline', '')} ({summary['wall_time_s']} s wall, "
-        f"{summary['workers']} workers)"
-    )
+    from mp_gym.experiments import names
+    from mp_gym.experiments.runner import check_out_dir, run_experiment
+
+    targets = names() if args.name == "all" else (args.name,)
+    if args.out is not None:  # before any work, for every experiment of "all"
+        for name in targets:
+            check_out_dir(args.out, name)
+    # the command as given, for the provenance (the same whether main() or the console script)
+    argv = ["mp-gym", "experiment", args.name]
+    seeds = ",".join(map(str, args.seeds)) if args.seeds is not None else None
+    backend = args.backend if args.backend != "local" else None
+    for flag, value in (
+        ("--trials", args.trials),
+        ("--seed", args.seed),
+        ("--seeds", seeds),
+        ("--workers", args.workers),
+        ("--out", args.out),
+        ("--backend", backend),
+        ("--address", args.address),
+    ):
+        if value is not None:
+            argv += [flag, str(value)]
+    if args.quiet:
+        argv.append("--quiet")
+    for name in targets:
+        summary, files = run_experiment(
+            name,
+            trials=args.trials,
+            workers=args.workers,
+            seed=args.seed,
+            seeds=args.seeds,
+            out=args.out,
+            backend=args.backend,
+            address=args.address,
+            progress=not args.quiet,
+            command=shlex.join(argv),
+        )
+        for path in files:
+            print(f"wrote {path}")
+        provenance = summary["provenance"]
+        print(
+            f"{name}: {summary.get('headline', '')} ({provenance['wall_s']} s wall, "
+            f"{provenance['workers']} workers)"
+        )
     return EXIT_OK
 
 
@@ -181,6 +215,13 @@ def build_parser() -> argparse.ArgumentParser:
     check = sub.add_parser("check", help="validate an ASM file (and its translation)")
     check.add_argument("file", metavar="FILE")
     check.add_argument("--embodiment", metavar="NAME", help="also translate it for NAME")
+    check.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="PARAM=x,y,z",
+        help="bind a run-time parameter for the translation check (repeatable)",
+    )
     check.set_defaults(func=_cmd_check)
 
     run = sub.add_parser("run", help="execute an ASM on an embodiment in physics")
@@ -247,14 +288,35 @@ def build_parser() -> argparse.ArgumentParser:
     plot.set_defaults(func=_cmd_plot)
 
     exp = sub.add_parser("experiment", help="run one of the paper's experiments (Sec. 5)")
-    exp.add_argument("name", metavar="NAME", help="grasp-robustness, box-empty or cross-embodiment")
     exp.add_argument(
-        "--trials", type=int, metavar="N", help="trials per condition (default: the paper's size)"
+        "name", metavar="NAME", help="grasp-robustness, box-empty, cross-embodiment or all"
+    )
+    exp.add_argument(
+        "--trials",
+        type=int,
+        metavar="N",
+        help="trials per condition and seed (default: the paper's size)",
     )
     exp.add_argument(
         "--workers", type=int, metavar="N", help="worker processes (default: all cores)"
     )
-    exp.add_argument("--seed", type=int, default=0, metavar="S")
+
+    def seed_list(text: str) -> list[int]:
+        from mp_gym.experiments.runner import parse_seeds
+
+        try:
+            return parse_seeds(text)
+        except MpGymError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    seeding = exp.add_mutually_exclusive_group()
+    seeding.add_argument("--seed", type=int, metavar="S", help="the experiment seed (default 0)")
+    seeding.add_argument(
+        "--seeds",
+        type=seed_list,
+        metavar="S,...",
+        help="several experiment seeds, e.g. 0,1,2: their trials pooled, with 95 %% intervals",
+    )
     exp.add_argument("--out", metavar="DIR", help="write JSON, markdown and PNG plots here")
     exp.add_argument("--backend", choices=("local", "ray"), default="local")
     exp.add_argument("--address", metavar="ADDR", help="Ray cluster address (--backend ray)")

@@ -164,24 +164,24 @@ def run_fsm(
     start_time = plant.time
     for _ in range(budget.max_visits):
         state = fsm.states[name]
-        if state.build is None:
-            trace.outcome = state.type
-            trace.final_state = name
+        if state.build is None:  # a terminal state ends with its outcome, whatever was spent
+            break
+        if trace.steps and plant.time - start_time > budget.max_sim_time:
+            spent = f"execution budget of {budget.max_sim_time:g} s simulated time spent"
+            trace.steps[-1].detail = spent
+            trace.outcome, trace.final_state = "failure", name
             return trace
         step = run_state(state, plant, context, on_tick)
         trace.steps.append(step)
         if step.next is None:
-            trace.outcome = "failure"
-            trace.final_state = name
+            trace.outcome, trace.final_state = "failure", name
             return trace
         name = step.next
-        if plant.time - start_time > budget.max_sim_time:
-            trace.outcome = "failure"
-            trace.final_state = name
-            step.detail = f"execution budget of {budget.max_sim_time:g} s simulated time spent"
-            return trace
-    trace.outcome = "failure"
-    trace.final_state = name
+    state = fsm.states[name]
+    if state.build is None:
+        trace.outcome, trace.final_state = state.type, name
+        return trace
+    trace.outcome, trace.final_state = "failure", name
     if trace.steps:
         trace.steps[-1].detail = f"execution budget of {budget.max_visits} state visits spent"
     return trace

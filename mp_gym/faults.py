@@ -3,8 +3,10 @@ slip, simulations that diverge.
 
 A :class:`FaultInjector` hooks into a robot and its plant (``RobotPlant.on_step``, called after
 every control tick) and is what :class:`FaultInjection` (a Gymnasium wrapper), ``run_asm(...,
-faults=...)`` and ``mp-gym run --faults LEVEL`` use. Its random draws come from a generator
-spawned from the env's (or the run's) seeded generator, so a seed gives the same faults again.
+faults=...)`` and ``mp-gym run --faults LEVEL`` use. Its random draws come from the env's
+``faults`` stream (or one spawned from the run's robot stream), so a seed gives the same faults
+again; the extra noise a :class:`SensorNoise` fault adds to a reading comes from a ``noise.faults``
+stream of its own (:mod:`mp_gym.seeding`), so reading a sensor never shifts the faults' draws.
 
 =====================  ==========================================  ================================
 fault                  what it does                                what the ASM sees
@@ -64,6 +66,7 @@ import mujoco
 import numpy as np
 
 from mp_gym.errors import ParameterError, UnknownNameError, choices
+from mp_gym.seeding import stream
 
 __all__ = [
     "LEVELS",
@@ -358,6 +361,7 @@ class FaultInjector:
         self.robot = None
         self.plant = None
         self.rng: np.random.Generator | None = None
+        self.noise_rng: np.random.Generator | None = None
         self._resolved: list[Fault] = []
         self._active: list[bool] = []
         self._saved: dict[tuple[str, int], object] = {}
@@ -373,8 +377,12 @@ class FaultInjector:
     def installed(self) -> bool:
         return self.robot is not None
 
-    def install(self, robot, plant, rng: np.random.Generator) -> None:
-        """Start injecting into ``robot`` / ``plant`` (``rng`` draws every random choice)."""
+    def install(
+        self, robot, plant, rng: np.random.Generator, noise_rng: np.random.Generator | None = None
+    ) -> None:
+        """Start injecting into ``robot`` / ``plant``: ``rng`` draws every random choice (which
+        joint, which tick drops), ``noise_rng`` the extra noise of a reading (default: the
+        ``noise.faults`` stream of a seed drawn from ``rng`` once the choices are made)."""
         if self.installed:
             self.uninstall()
         self.robot, self.plant, self.rng = robot, plant, rng
@@ -388,6 +396,9 @@ class FaultInjector:
         except Exception:  # e.g. an unknown joint name: nothing was changed yet
             self.robot = self.plant = None
             raise
+        if noise_rng is None:
+            noise_rng = stream(int(rng.integers(2**63)), "noise.faults")
+        self.noise_rng = noise_rng
         self._active = [False] * len(self._resolved)
         if any(isinstance(f, SensorNoise | SensorDropout | StuckSensor) for f in self._resolved):
             self._patch_sensors()
@@ -644,7 +655,7 @@ class FaultInjector:
             extra = noise()
             if extra is not None and self._channels["wrench"].mode != "drop":
                 std = np.repeat([extra.force_std, extra.torque_std], 3)
-                value = value + std * self.rng.standard_normal(6)
+                value = value + std * self.noise_rng.standard_normal(6)
             return np.array(value, dtype=float)
 
         def tactile_raw() -> dict[str, np.ndarray]:
@@ -655,7 +666,7 @@ class FaultInjector:
                 value = np.array(corrupt(channel, "raw", value), dtype=float)
                 if extra is not None and channel.mode != "drop" and extra.tactile_std > 0:
                     value = np.maximum(
-                        value + self.rng.normal(0.0, extra.tactile_std, value.size), 0.0
+                        value + self.noise_rng.normal(0.0, extra.tactile_std, value.size), 0.0
                     )
                 out[name] = value
             return out
@@ -668,7 +679,7 @@ class FaultInjector:
                 value = float(corrupt(channel, "force", value))
                 if extra is not None and channel.mode != "drop" and extra.tactile_std > 0:
                     std = extra.tactile_std * math.sqrt(pads[name])
-                    value = max(value + float(self.rng.normal(0.0, std)), 0.0)
+                    value = max(value + float(self.noise_rng.normal(0.0, std)), 0.0)
                 out[name] = value
             return out
 
@@ -695,8 +706,8 @@ def spawn_rng(rng: np.random.Generator) -> np.random.Generator:
 class FaultInjection(gym.Wrapper):
     """Injects faults into an mp-gym environment (see :mod:`mp_gym.faults`).
 
-    Faults are drawn anew at every ``reset`` from a generator spawned from the env's
-    ``np_random`` (so ``reset(seed=s)`` gives the same faults again) and are removed (the model
+    Faults are drawn anew at every ``reset`` from the env's ``faults`` stream (so
+    ``reset(seed=s)`` gives the same faults again) and are removed (the model
     restored) at the next ``reset`` and on ``close``. They surface as the abstract events of the
     step (``info["event"]``: ``hardware_failure``, ``grasp_lost``, ``timeout``) and in corrupted
     readings of the observation. ``info["faults"]`` lists the faults acting after the step
@@ -717,7 +728,7 @@ class FaultInjection(gym.Wrapper):
         self.injector.uninstall()  # the model as compiled before the env resets
         obs, info = self.env.reset(seed=seed, options=options)
         base = self.env.unwrapped
-        self.injector.install(base.robot, base.plant, spawn_rng(base.np_random))
+        self.injector.install(base.robot, base.plant, base.stream("faults"))
         info = dict(info, faults=self.injector.describe(), fault_log=list(self.injector.log))
         return obs, info
 

@@ -3,7 +3,8 @@
 The world is built from the ASM's ``<environment>`` (what the plan believes) unless a registered
 task scene is named. With a seed, the real objects stand a little off the believed poses (a
 perception error of ``pose_noise`` metres, uniform per axis on the table plane), so seeds differ
-as real trials do.
+as real trials do. With ``MPGYM_PERTURB=N`` (:mod:`mp_gym.seeding`) the free objects are moved
+by a further ~0.1 mm and the noise streams reseeded, a nearby trajectory of the same trial.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from mp_gym.errors import (
 )
 from mp_gym.execution import Budget, Trace, run_fsm
 from mp_gym.robot.spec import CONTROL_PERIOD
+from mp_gym.seeding import jitter_pose, perturbation, seed_sequence, stream
 from mp_gym.translation import translate
 
 
@@ -60,7 +62,12 @@ def make_session(
     noise=None,
     factory_options: Mapping | None = None,
 ) -> Session:
-    """Compile a world with the robot at its home keyframe and wrap it for execution."""
+    """Compile a world with the robot at its home keyframe and wrap it for execution.
+
+    ``seed`` seeds the robot's streams (sensor noise: :mod:`mp_gym.seeding`); with
+    ``MPGYM_PERTURB=N`` set, the free objects are jittered (:func:`perturb_objects`) and the
+    noise streams are those of the seed mixed with N.
+    """
     import mujoco
 
     from mp_gym import embodiments
@@ -76,18 +83,30 @@ def make_session(
     data = mujoco.MjData(model)
     key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, spec.home_key)
     mujoco.mj_resetDataKeyframe(model, data, key)
+    seq = seed_sequence(seed)
+    n = perturbation()
+    if n is not None:
+        perturb_objects(data, info, stream(seq, "perturb.pose", perturb=n))
     mujoco.mj_forward(model, data)
-    rng = np.random.default_rng(seed)
     robot = Robot(
         model,
         data,
         spec,
         control_period=control_period,
         noise=noise if noise is not None else SensorNoise(),
-        rng=rng,
+        rng=seq,
     )
     plant = RobotPlant(robot)
     return Session(embodiment, model, data, info, robot, plant, dict(factory_options or {}))
+
+
+def perturb_objects(data, info, rng: np.random.Generator) -> None:
+    """The ``MPGYM_PERTURB`` jitter (:func:`mp_gym.seeding.jitter_pose`) of every free object of
+    world ``info`` in ``data``, drawn from ``rng`` (a run's ``perturb.pose`` stream). Call it
+    after the reset pose is written and before ``mj_forward``."""
+    for name in info.objects:
+        pos, quat = info.object_pose(data, name)
+        info.set_object_pose(data, name, *jitter_pose(pos, quat, rng))
 
 
 def world_of(asm: ASM, rng: np.random.Generator | None, pose_noise: float):
@@ -161,8 +180,7 @@ def run_asm(
     try:
         asm = source if isinstance(source, ASM) else load_asm(source)
         name = asm.name
-        embodiments.check_translatable(asm, embodiment)  # before anything is compiled
-        translate(asm, embodiments.factory(embodiment), bindings)
+        embodiments.check_translatable(asm, embodiment, bindings)  # before anything is compiled
         if scene is not None:
             from mp_gym.envs.scenes import SCENES
 
@@ -236,4 +254,4 @@ def _chain(*callbacks):
     return both
 
 
-__all__ = ["Session", "TranslationError", "make_session", "run_asm", "world_of"]
+__all__ = ["Session", "TranslationError", "make_session", "perturb_objects", "run_asm", "world_of"]

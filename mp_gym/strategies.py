@@ -41,6 +41,7 @@ import numpy as np
 
 from mp_gym.envs.spaces import MAX_YAW_DEG, to_normalised
 from mp_gym.perception import wrap_roll_deg
+from mp_gym.seeding import stream
 
 #: Primitive indices of the env's action space (mp_gym.envs.spaces.PRIMITIVE_LIST).
 MOVE, TRANSPORT, PLACE, SLIDE, GRASP, RELEASE = 0, 1, 2, 4, 5, 6
@@ -310,8 +311,12 @@ def box_segments(
 class Strategy:
     name = ""
 
-    def __init__(self, rng: np.random.Generator) -> None:
-        self.rng = rng
+    def __init__(self, rng: np.random.Generator | int | np.random.SeedSequence) -> None:
+        #: the strategy's own generator: the one given, or the ``strategy.<name>`` stream of a
+        #: seed (:mod:`mp_gym.seeding`), never shared with the env's streams
+        self.rng = (
+            rng if isinstance(rng, np.random.Generator) else stream(rng, f"strategy.{self.name}")
+        )
         #: Set when the strategy ends while it still senses something it could not lift (the
         #: blind exploration's ``give_up``): the run ended, the box need not be empty.
         self.gave_up = False
@@ -583,7 +588,10 @@ class Vision(Strategy):
         if approach is not None or not self.feel_hidden:
             return approach
         if self._touch is None:
-            self._touch = BlindExploration(self.rng, sweep_bottom=False)
+            # a stream of its own: the touch pass's draws never shift the segment choices
+            self._touch = BlindExploration(
+                stream(self.rng, "strategy.vision.touch"), sweep_bottom=False
+            )
         approach = self._touch.next_approach(arm)
         self._feeling = approach is not None
         if approach is None:  # nothing felt; the probes may have moved an object into view

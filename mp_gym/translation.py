@@ -22,7 +22,15 @@ from typing import Any, Protocol
 from mp_gym.asm.model import ASM, EnvItem, Position, State, Vec3
 from mp_gym.errors import BindingError, MpGymError, ParameterError, TranslationError, choices
 from mp_gym.execution import FSM, Condition, Context, Controller, FsmState, FsmTransition
-from mp_gym.vocabulary import PRIMITIVES, Event, Kind, Primitive, check_scalar, check_vector
+from mp_gym.vocabulary import (
+    PRIMITIVES,
+    Event,
+    Kind,
+    Primitive,
+    check_scalar,
+    check_state_params,
+    check_vector,
+)
 
 #: Largest magnitude (m) of a bound coordinate: the parser's and the bindings' bound, summed.
 MAX_COORDINATE = 2e3
@@ -165,6 +173,7 @@ def bind_state(state: State, asm: ASM, bindings: Mapping[str, Vec3]) -> BoundSta
             params[param.name] = _bound_point(state, value, asm, bindings)
         else:
             params[param.name] = _checked_value(param, value)
+    check_state_params(spec.primitive, params)
     return BoundState(state.name, Primitive(state.type), params, asm.environment, target)
 
 

@@ -17,6 +17,14 @@ from types import MappingProxyType
 
 from mp_gym.errors import ParameterError, choices
 
+#: The smallest contact force (N) a primitive may be asked to stop at or keep. Below it the
+#: sensors' noise and the arm's own accelerations read as contact: a place at 0.5 N "succeeded"
+#: in free air, 30 cm above the table, on 6 of 6 seeds, and a free descent reads up to 0.72 N
+#: on Tombatossals' wrist (10 seeds); Melfa's proprioceptive estimate stays within 0.5 N. The
+#: floor is about twice the largest of these, and the same for every embodiment, so that a plan
+#: means one thing everywhere.
+CONTACT_FORCE_FLOOR = 1.5
+
 
 class Primitive(StrEnum):
     """The seven abstract manipulation primitives (Table 1; slide from Tables 3, 5 and Sec. 4.5)."""
@@ -115,6 +123,7 @@ class ParamSpec:
         unit: SI unit of a scalar (``m``, ``N``, ``s``, ``deg``).
         low / high: closed range of a scalar.
         doc: one line for the docs and the action-space table.
+        low_reason: why ``low`` is where it is, said when a value falls below it.
     """
 
     name: str
@@ -124,6 +133,13 @@ class ParamSpec:
     low: float = -math.inf
     high: float = math.inf
     doc: str = ""
+    low_reason: str = ""
+
+
+_FLOOR_REASON = (
+    "the contact-force floor: below it the sensors' noise and the arm's own accelerations "
+    "read as contact"
+)
 
 
 def _timeout() -> ParamSpec:
@@ -169,9 +185,10 @@ def _motion(doc: str) -> tuple[ParamSpec, ...]:
             "force_threshold",
             Kind.SCALAR,
             unit="N",
-            low=0.1,
+            low=CONTACT_FORCE_FLOOR,
             high=500.0,
             doc="stop when the wrist force exceeds it (Eq. 3 / Eq. 4)",
+            low_reason=_FLOOR_REASON,
         ),
         _timeout(),
     )
@@ -190,13 +207,32 @@ class PrimitiveSpec:
         for spec in self.params:
             if spec.name == name:
                 return spec
-        raise ParameterError(
-            choices(name, [p.name for p in self.params], f"parameter of '{self.primitive}'")
-        )
+        valid = [p.name for p in self.params]
+        owners = [p.value for p, s in PRIMITIVES.items() if any(q.name == name for q in s.params)]
+        if owners:
+            raise ParameterError(
+                f"'{name}' is a parameter of {_and(owners)}; {self.primitive} takes "
+                + ", ".join(valid)
+            )
+        raise ParameterError(choices(name, valid, f"parameter of '{self.primitive}'"))
 
     @property
     def required(self) -> tuple[str, ...]:
         return tuple(p.name for p in self.params if p.required)
+
+
+def _and(names: list[str]) -> str:
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def check_state_params(primitive: Primitive, params) -> None:
+    """What no single parameter's range can say: a slide's force band must not be inverted."""
+    low, high = params.get("force_min"), params.get("force_max")
+    if primitive is Primitive.SLIDE and low is not None and high is not None and low > high:
+        raise ParameterError(
+            f"force_min {low:g} N is above force_max {high:g} N: the band the slide keeps the "
+            "normal force in needs force_min <= force_max"
+        )
 
 
 _MOVE_HAND = ParamSpec(
@@ -235,17 +271,19 @@ PRIMITIVES: MappingProxyType[Primitive, PrimitiveSpec] = MappingProxyType(
                     "force_min",
                     Kind.SCALAR,
                     unit="N",
-                    low=0.1,
+                    low=CONTACT_FORCE_FLOOR,
                     high=200.0,
                     doc="lower bound of the normal force F_min",
+                    low_reason=_FLOOR_REASON,
                 ),
                 ParamSpec(
                     "force_max",
                     Kind.SCALAR,
                     unit="N",
-                    low=0.2,
+                    low=CONTACT_FORCE_FLOOR,
                     high=300.0,
-                    doc="upper bound of the normal force F_max",
+                    doc="upper bound of the normal force F_max (at least force_min)",
+                    low_reason=_FLOOR_REASON,
                 ),
                 ParamSpec(
                     "max_speed",
@@ -298,9 +336,10 @@ PRIMITIVES: MappingProxyType[Primitive, PrimitiveSpec] = MappingProxyType(
                     "force_threshold",
                     Kind.SCALAR,
                     unit="N",
-                    low=0.1,
+                    low=CONTACT_FORCE_FLOOR,
                     high=500.0,
                     doc="back off while the opening fingers push harder than this",
+                    low_reason=_FLOOR_REASON,
                 ),
                 _timeout(),
             ),
@@ -330,6 +369,11 @@ def check_scalar(spec: ParamSpec, value: float) -> float:
         raise ParameterError(
             f"{spec.name}: expected a number in {spec.unit or 'units'}, got {value!r}"
         ) from None
+    if math.isfinite(number) and number < spec.low and spec.low_reason:
+        raise ParameterError(
+            f"{spec.name}: {value!r} {spec.unit} is below {spec.low:g} {spec.unit}, "
+            f"{spec.low_reason}"
+        )
     if not math.isfinite(number) or not spec.low <= number <= spec.high:
         raise ParameterError(
             f"{spec.name}: {value!r} is outside [{spec.low:g}, {spec.high:g}] {spec.unit}".rstrip()

@@ -9,6 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from mp_gym.envs.spaces import MOVEMENT_LIST, PRESHAPE_LIST, PRIMITIVE_LIST, real_array
+from mp_gym.seeding import stream
 
 
 class FlattenPrimitiveAction(gym.ActionWrapper):
@@ -101,7 +102,7 @@ class VisionProposal(gym.Wrapper):
     def _clear(self) -> None:
         from mp_gym.strategies import Vision
 
-        self.vision = Vision(np.random.default_rng(self.seed))
+        self.vision = Vision(stream(self.seed, "strategy.vision"))
         self.proposal = None  # the Approach of the last look (mp_gym.strategies.Approach)
         self.looked = False  # the last step ended with a look
         self.looks_empty = False

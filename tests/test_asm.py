@@ -167,7 +167,8 @@ INVALID = {
         HEAD + '<state name="a" type="grasp">\n<movement>free</movement></state>\n' + GOOD_TAIL,
         3,
         "movement",
-        "in state 'a': unknown parameter of 'grasp' 'movement'",
+        "in state 'a': 'movement' is a parameter of move, transport, place and push; grasp takes "
+        "hand_shape, pregrasp_size, grip_force, timeout",
     ),
     "scalar out of range": (
         HEAD + '<state name="a" type="grasp">\n<timeout>-3</timeout></state>\n' + GOOD_TAIL,

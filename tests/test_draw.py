@@ -76,18 +76,18 @@ def test_trace_highlights_the_path_with_events_and_durations(tmp_path):
     steps = [
         ("approach", "success", "pregrasp", 0.77),
         ("pregrasp", "success", "grasp", 0.65),
-        ("grasp", "success", "fail_end", 4.2),  # no grasp_stable: the second transition
+        ("grasp", "grasp_lost", "fail_end", 4.2),  # no grasp_stable: the second transition
     ]
     trace = tmp_path / "t.json"
     trace.write_text(json.dumps(_trace("pick_and_place", steps, "failure")))
     out = tmp_path / "t.md"
     assert main(["draw", str(path), "--trace", str(trace), "-o", str(out)]) == 0
     text = out.read_text()
-    assert "#35;3 success, 4.20 s" in text  # the visit, its event and duration
+    assert "#35;3 grasp_lost, 4.20 s" in text  # the visit, its event and duration
     assert "reached: failure" in text
     assert text.count("==>") == 3  # the three fired transitions, thick
-    assert '==>|"success"| s8' in text  # grasp -> fail_end, not the grasp_stable one
-    assert "| 3 | grasp | grasp | success | 4.20 |" in text  # the path table
+    assert '==>|"grasp_lost"| s8' in text  # grasp -> fail_end, not the grasp_stable one
+    assert "| 3 | grasp | grasp | grasp_lost | 4.20 |" in text  # the path table
     dot = draw(path, tmp_path / "t.dot", trace=str(trace))
     assert dot.count('penwidth="2.6"') == 3
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+import pytest
 
 import mp_gym  # noqa: F401  (registers the environments)
 from mp_gym.envs.spaces import MAX_TILT_DEG, MAX_YAW_DEG, to_normalised
@@ -53,49 +54,73 @@ def _marker_trial(trial: int, hook=None):
         env.close()
 
 
-def test_the_marker_is_grasped_at_the_first_sliding_grasp():
-    # trials the sliding grasp used to miss (the light round marker squirted out from under
-    # fingertips that rose over its top while the fingers closed). Both close on it at the first
-    # sliding grasp and pass the heft; since the marker's contacts are as stiff as the fingers'
-    # (it no longer sinks 7-12 mm into the table under a 10-20 N press), trial 1 loses it in
-    # the 18 cm lift that follows: the experiment's robust marker trials are 9/10.
-    for trial in (0, 1):
-        ok, grasp = _marker_trial(trial)
-        assert grasp.phase_log == FIRST_TRY, (trial, grasp.phase_log)
-        assert ok or trial == 1, (trial, grasp.phase_log)
+#: The marker trials the two tests below read: a rate over these, never one contact rollout.
+TRIALS = 20
 
 
-def test_closing_from_the_table_eases_the_landing_off_and_follows_the_fingertips_down():
-    seen = {}
+@pytest.fixture(scope="module")
+def marker_trials():
+    """The experiment's first ``TRIALS`` robust marker trials, each with its grasp, success and
+    the wrench's F_z and the tcp height when the grasp first landed (``_close``), began to close
+    (``_start_closing``) and checked its fingers (``_check_fingers``)."""
+    out = []
+    for trial in range(TRIALS):
+        seen = {}
 
-    def hook(grasp):
-        def wrap(name):
-            method = getattr(grasp, name)
+        def hook(grasp, seen=seen):
+            def wrap(name):
+                method = getattr(grasp, name)
 
-            def watched(*args):
-                if name not in seen:  # the wrench last read (no new, noisy reading)
-                    seen[name] = (grasp.force.value[2], grasp.robot.arm.tcp_pose()[0][2])
-                return method(*args)
+                def watched(*args):
+                    if name not in seen:  # the wrench last read (no new, noisy reading)
+                        seen[name] = (grasp.force.value[2], grasp.robot.arm.tcp_pose()[0][2])
+                    return method(*args)
 
-            setattr(grasp, name, watched)
+                setattr(grasp, name, watched)
 
-        for name in ("_close", "_start_closing", "_check_fingers"):
-            wrap(name)
+            for name in ("_close", "_start_closing", "_check_fingers"):
+                wrap(name)
 
-    ok, grasp = _marker_trial(0, hook)
-    assert ok, grasp.phase_log
-    assert grasp._on_support  # every fingertip landed on the table first
-    landing_fz, _ = seen["_close"]
-    closing_fz, closing_z = seen["_start_closing"]
-    _, closed_z = seen["_check_fingers"]
-    # the landing pressed the tips onto the table with tens of N; the fingers began to close
-    # only once that was eased off to the light preload (within the band around it)
-    assert landing_fz < -15.0, landing_fz
-    assert closing_fz + grasp.support_preload > -grasp.force_z_threshold, closing_fz
-    # while they closed, the tcp followed the fingertips down, by at most max_follow (and the
-    # band's own 2 cm/s descent, a few ticks of it, where the tips were off the table)
-    drop = closing_z - closed_z
-    assert 0.003 < drop < grasp.max_follow + 0.006, drop
+        ok, grasp = _marker_trial(trial, hook)
+        out.append((ok, grasp, seen))
+    return out
+
+
+def test_the_marker_is_grasped_at_the_first_sliding_grasp(marker_trials):
+    # the sliding grasp used to miss the marker (the light round marker squirted out from under
+    # fingertips that rose over its top while the fingers closed); now nearly every trial closes
+    # on it at the first sliding grasp and passes the heft, and most hold it through the 18 cm
+    # lift that follows. Measured over trials 0-19 with MPGYM_PERTURB unset, 1, 2, 3: first
+    # sliding grasp 18, 19, 19, 18 of 20; held after the lift 15, 18, 17, 18 of 20.
+    first = [grasp.phase_log == FIRST_TRY for _, grasp, _ in marker_trials]
+    held = [ok for ok, _, _ in marker_trials]
+    logs = [grasp.phase_log for _, grasp, _ in marker_trials]
+    assert sum(first) >= 14, (sum(first), logs)
+    assert sum(held) >= 11, (sum(held), logs)
+
+
+def test_closing_from_the_table_eases_the_landing_off_and_follows_the_fingertips_down(
+    marker_trials,
+):
+    drops = []
+    for _, grasp, seen in marker_trials:
+        assert grasp._on_support  # every fingertip landed on the table first
+        landing_fz, _ = seen["_close"]
+        closing_fz, closing_z = seen["_start_closing"]
+        _, closed_z = seen["_check_fingers"]
+        # the landing pressed the tips onto the table with tens of N (measured -19 N or
+        # harder); the fingers began to close only once that was eased off to the light
+        # preload (within the band around it)
+        assert landing_fz < -15.0, landing_fz
+        assert closing_fz + grasp.support_preload > -grasp.force_z_threshold, closing_fz
+        # while they closed, the tcp went down, by at most max_follow (and the band's own
+        # 2 cm/s descent, a few ticks of it, where the tips were off the table)
+        drop = closing_z - closed_z
+        assert 0.0 < drop < grasp.max_follow + 0.006, drop
+        drops.append(drop)
+    # ... following the fingertips: the mean drop per 20 trials was 3.05-3.22 mm (MPGYM_PERTURB
+    # unset, 1, 2, 3; sd 0.4 mm), and 2.45-2.55 mm with the follow switched off (max_follow=0)
+    assert np.mean(drops) > 0.0028, drops
 
 
 def test_a_grasping_pad_standing_on_the_can_top_recentres_instead_of_closing():

@@ -95,10 +95,11 @@ def test_spec_names_exist(model: mujoco.MjModel) -> None:
 
 
 def test_pressing_a_jaw_pad_raises_its_touch() -> None:
-    # A fixed block stands inside the open jaws, 5 mm from the left pad (at y = +44 mm) and clear
-    # of the right one. The pads face each other, so a pad face cannot be pressed onto the table
-    # top; a fixed block is the table's stand-in. Closing presses the left pad onto it.
-    block = PrimitiveObject("block", "box", (0.03, 0.01, 0.01), pos=(0.0, 0.029, 0.31), static=True)
+    # A fixed block stands inside the open jaws, 5 mm from the left pad (at x = +44 mm: the jaws
+    # close along world x at home) and clear of the right one. The pads face each other, so a
+    # pad face cannot be pressed onto the table top; a fixed block is the table's stand-in.
+    # Closing presses the left pad onto it.
+    block = PrimitiveObject("block", "box", (0.01, 0.03, 0.01), pos=(0.029, 0.0, 0.31), static=True)
     model, _ = build_world(SCENE, primitives=[block])
     data = home(model)
     assert touch(model, data, "left") == 0.0

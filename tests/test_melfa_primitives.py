@@ -94,10 +94,10 @@ def test_place_stops_on_contact_without_pressing_the_can_through_the_grip() -> N
 
 
 def test_a_jaw_landing_on_the_can_recentres_the_grasp() -> None:
-    """The can stands 1.8 cm off the believed pose along the jaw axis: a jaw tip comes down on
-    its top (the open jaws clear a 58 mm can by 15 mm a side); the grasp backs off, shifts
-    towards that jaw and holds the can."""
-    trace, session, grasps = run("grasp_lift", objects=[ObjectPlacement("can", (0.05, 0.018))])
+    """The can stands 1.8 cm off the believed pose along the jaw axis (world x at the plan's
+    yaw, none: the home's 0): a jaw tip comes down on its top (the open jaws clear a 58 mm can
+    by 15 mm a side); the grasp backs off, shifts towards that jaw and holds the can."""
+    trace, session, grasps = run("grasp_lift", objects=[ObjectPlacement("can", (0.068, 0.0))])
     assert trace.outcome == "success", trace.to_json()
     assert "recentre" in grasps[0].phase_log
     pos, up = can_pose(session)
@@ -114,11 +114,13 @@ MARKER_ASM = """<?xml version="1.0" encoding="UTF-8"?>
   <state name="approach" type="move">
     <path><position object="marker" offset="0 0 0.15"/></path>
     <movement>free</movement>
+    <yaw>90</yaw>
     <hand_shape>open</hand_shape>
   </state>
   <state name="pregrasp" type="move">
     <path><position object="marker" offset="0 0 0.07"/></path>
     <movement>guarded</movement>
+    <yaw>90</yaw>
   </state>
   <state name="grasp" type="grasp"/>
   <state name="lift" type="transport">

@@ -260,9 +260,14 @@ def test_sensor_noise_is_validated_and_applied():
         SensorNoise(force_std=-1.0)
     _, _, quiet = build(noise=QUIET)
     assert np.array_equal(quiet.sensors.wrench(), quiet.sensors.wrench())
-    _, _, noisy = build(noise=SensorNoise(force_std=0.5), rng=np.random.default_rng(3))
-    samples = np.array([noisy.sensors.wrench()[:3] for _ in range(400)])
-    assert samples.std(axis=0) == pytest.approx([0.5, 0.5, 0.5], rel=0.2)
+    _, d, noisy = build(noise=SensorNoise(force_std=0.5), rng=np.random.default_rng(3))
+    # one reading per instant: read again at the same time, the same noise
+    assert np.array_equal(noisy.sensors.wrench(), noisy.sensors.wrench())
+    samples = []
+    for _ in range(400):  # 400 control instants (the clock alone moves: the wrench is constant)
+        d.time += noisy.control_period
+        samples.append(noisy.sensors.wrench()[:3])
+    assert np.std(samples, axis=0) == pytest.approx([0.5, 0.5, 0.5], rel=0.2)
 
 
 def test_wrench_reports_an_external_force_about_the_tcp():

@@ -193,3 +193,17 @@ def test_looping_machine_is_bounded():
     )
     assert trace.outcome == "failure" and len(trace.steps) == 7
     assert "budget" in trace.steps[-1].detail
+
+
+def test_a_terminal_state_reached_after_the_budget_is_spent_keeps_its_outcome():
+    # the last state alone uses more than the simulated-time budget, then reaches success_end:
+    # the outcome is the terminal state's, not a budget failure overwriting it
+    factory = FakeFactory(ticks=50)  # 0.5 s per state
+    fsm = translate(load_asm(asm_dir() / "grasp_lift.xml"), factory)
+    trace = run_fsm(fsm, FakePlant(), budget=Budget(max_sim_time=1.6))
+    assert trace.final_state == "success_end" and trace.outcome == "success"
+    assert all("budget" not in s.detail for s in trace.steps)
+    # spent before a non-terminal state: a failure at that state, said on the last step
+    trace = run_fsm(fsm, FakePlant(), budget=Budget(max_sim_time=0.7))
+    assert trace.outcome == "failure" and trace.final_state == "grasp_object"
+    assert "budget" in trace.steps[-1].detail

@@ -39,7 +39,9 @@ def test_a_move_to_the_view_pose_looks_and_proposes_a_grasp_over_the_can(can_env
     a = can_env.proposal
     assert can_env.looked and a is not None and a.mode == "above"
     can = can_env.unwrapped.world.object_pose(can_env.unwrapped.data, "can")[0]
-    assert np.hypot(*(np.asarray(a.position[:2]) - can[:2])) < 0.02  # above the can
+    # above the can: within its top (radius 29 mm); the segment's grasp point lies 3-24 mm off
+    # its axis (80 resets, seeds 0-29 unset and with MPGYM_PERTURB=1, 0-9 with 2 and 3)
+    assert np.hypot(*(np.asarray(a.position[:2]) - can[:2])) < 0.029
     n = len(VisionProposal.FEATURES)
     np.testing.assert_allclose(obs[-n:][3:6], to_normalised(np.asarray(a.position)))
     assert _feature(can_env, obs, "last_move") == 1 and _feature(can_env, obs, "before_none") == 1

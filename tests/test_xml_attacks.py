@@ -254,7 +254,7 @@ def test_a_utf8_declaration_still_reads():
 
 #: Runs every attack in a fresh interpreter and reports its memory (kB) and Python heap peak.
 _MEMORY_PROBE = r"""
-import importlib.util, os, sys, tracemalloc
+import gc, importlib.util, os, sys, tracemalloc
 from mp_gym import ASMError, load_asm
 sys.path.insert(0, os.path.dirname(sys.argv[1]))  # the tests' own helpers
 spec = importlib.util.spec_from_file_location("attacks", sys.argv[1])
@@ -266,17 +266,29 @@ def rss(field):
             return int(line.split()[1])
 load_asm(module.valid())
 documents = list(module.attacks("http://127.0.0.1:9", "/nonexistent").values())
+def attack_all():
+    refused = 0
+    for _ in range(3):
+        for document in documents:
+            try:
+                load_asm(document)
+            except ASMError:
+                refused += 1
+        # a refused document's error and parse tree form reference cycles that the cyclic GC
+        # frees when its allocation counters say so: collect once a round, so that what is
+        # measured is what the attacks hold, not where import-time allocations left those
+        # counters (32 MB of difference between two builds of the same parser)
+        gc.collect()
+    return refused
+# resident memory first, untraced: tracemalloc's own book-keeping (a traceback per block) would
+# count as growth; then the Python heap's peak over the same attacks, traced
 before = rss("VmRSS:")
+refused = attack_all()
+growth = rss("VmHWM:") - before
 tracemalloc.start()
-refused = 0
-for _ in range(3):
-    for document in documents:
-        try:
-            load_asm(document)
-        except ASMError:
-            refused += 1
+attack_all()
 peak = tracemalloc.get_traced_memory()[1]
-print(refused, rss("VmHWM:") - before, peak // 1024, before)
+print(refused, growth, peak // 1024, before)
 """
 
 

@@ -40,6 +40,7 @@ from mp_gym.vocabulary import (
     Preshape,
     Primitive,
     check_scalar,
+    check_state_params,
     check_vector,
 )
 
@@ -415,6 +416,10 @@ class _Reader:
             value = self.param_value(child, param, objects, params)
             if value is not None:
                 values[tag] = value
+        try:
+            check_state_params(spec.primitive, values)
+        except ParameterError as exc:
+            self.fail(element, f"in state '{name}': {exc}")
         for required in spec.required:
             if required not in values and not any(_tag(c) == required for c in element):
                 hint = " (a motion needs a target)" if required == "path" else ""

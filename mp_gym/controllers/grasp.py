@@ -20,8 +20,11 @@ class GraspDetector:
 
     Stable: at least one finger on each side of the opposition in contact with at least
     ``min_force`` N, and the hand not closed on itself (aperture above ``min_aperture``).
-    ``grasp_lost`` is the debounced negation (no stable reading for ``debounce_time`` seconds),
-    so one noisy tick does not end a transport.
+
+    ``grasp_lost`` is a detected loss: it holds once a grasp that the detector read as stable
+    since the hand last opened (or was preshaped) has not been stable for ``debounce_time``
+    seconds, so one noisy tick does not end a transport, and a hand that never held anything
+    loses nothing. The memory spans states and ``env.step`` calls; :meth:`reset` clears it.
     """
 
     def __init__(
@@ -38,9 +41,6 @@ class GraspDetector:
         self.min_force = min_force
         self.min_aperture = min_aperture
         self.debounce_ticks = robot.ticks(debounce_time)
-        self._misses = 0
-        self._tick_time = -1.0
-        self._stable = False
         # each finger's grasping-pad sensors among its touch sensors (the rest: fingertip pads)
         self._grip_mask = {
             f.name: np.array(
@@ -48,6 +48,14 @@ class GraspDetector:
             )
             for f in robot.spec.fingers
         }
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget what was read (a new episode: the hand holds nothing)."""
+        self._misses = 0
+        self._tick_time = -1.0
+        self._stable = False
+        self._held_since: int | None = None  # the hand's opening count when it last held
 
     def pads(self) -> dict[str, tuple[float, float]]:
         """Finger -> (grasping-pad force, fingertip-pad force), N, from the tactile sensors."""
@@ -73,17 +81,25 @@ class GraspDetector:
         now = self.robot.data.time
         if now != self._tick_time:
             self._tick_time = now
-            forces = self.robot.hand.finger_forces()
+            hand = self.robot.hand
+            forces = hand.finger_forces()
             self._stable = (
                 all(any(forces[f] >= self.min_force for f in side) for side in self.sides)
-                and self.robot.hand.aperture() > self.min_aperture
+                and hand.aperture() > self.min_aperture
             )
             self._misses = 0 if self._stable else self._misses + 1
+            if self._stable:
+                self._held_since = hand.openings
         return self._stable
 
-    def lost(self) -> bool:
+    def held(self) -> bool:
+        """Whether a stable grasp was read since the hand last opened."""
         self.stable()
-        return self._misses >= self.debounce_ticks
+        return self._held_since == self.robot.hand.openings
+
+    def lost(self) -> bool:
+        """The abstract ``grasp_lost`` outside a grasp state (see the class docstring)."""
+        return self.held() and self._misses >= self.debounce_ticks
 
 
 class _GraspBase(Controller):

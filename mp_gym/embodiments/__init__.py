@@ -30,11 +30,12 @@ def factory(name: str, robot=None):
     return module(name).Factory(robot)
 
 
-def check_translatable(asm, name: str) -> None:
-    """Raise TranslationError (or BindingError) if ``asm`` cannot be translated for ``name``."""
+def check_translatable(asm, name: str, bindings=None) -> None:
+    """Raise TranslationError (or BindingError) if ``asm`` cannot be translated for ``name``
+    with the run-time parameter ``bindings`` (name -> x, y, z)."""
     from mp_gym.translation import translate
 
-    translate(asm, factory(name))
+    translate(asm, factory(name), bindings)
 
 
 def env_ids() -> tuple[str, ...]:

@@ -110,6 +110,10 @@ class BaseFactory:
         if event is Event.GRASP_STABLE:
             return (lambda context: self.detector.stable(),)
         if event is Event.GRASP_LOST:
+            if state.primitive is Primitive.GRASP:
+                # in a grasp state: once the grasp has finished without a stable grasp (never
+                # while the hand is still closing, and never before it has closed)
+                return (lambda context: _finished(context) and not self.detector.stable(),)
             return (lambda context: self.detector.lost(),)
         if event is Event.TIMEOUT:
             return (timeout_condition,)
@@ -117,6 +121,11 @@ class BaseFactory:
 
     def default_timeout(self, state: BoundState) -> float:
         return DEFAULT_TIMEOUTS[state.primitive]
+
+
+def _finished(context) -> bool:
+    controller = context.controller
+    return controller is not None and (controller.completed or bool(controller.fault))
 
 
 def obstacles_of(state: BoundState) -> tuple[Obstacle, ...]:

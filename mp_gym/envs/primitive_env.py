@@ -3,11 +3,17 @@
 ``step(action)`` turns the action into a one-state ASM (the primitive with its parameters, a
 success and a failure state), translates it through the same translator and factory that
 ``mp-gym run`` uses, and runs the reactive controller until its abstract event ends it: the
-controller completes (``success``) or an interrupting event fires (``grasp_lost`` while holding,
+controller completes (``success``) or an interrupting event fires (``grasp_lost``,
 ``timeout``, ``hardware_failure``).
 
 A task subclass writes only what is its own (as Gymnasium's MuJoCo envs do): the world it needs,
 the reset sampling, the reward terms and the termination.
+
+Randomness: the task sampling draws from Gymnasium's ``self.np_random``; every other consumer
+has a stream of its own, derived from the same seed (:meth:`PrimitiveEnv.stream`,
+:mod:`mp_gym.seeding`): each sensor's noise, the approach error, the faults. ``reset(seed=s)``
+derives them all afresh; ``reset()`` continues them. ``MPGYM_PERTURB=N`` jitters the free
+objects by ~0.1 mm at every reset and reseeds the noise streams from the seed mixed with N.
 """
 
 from __future__ import annotations
@@ -23,13 +29,14 @@ from mp_gym.envs.spaces import action_state, decode_action, primitive_action_spa
 from mp_gym.errors import MpGymError, UnknownNameError, choices
 from mp_gym.execution import Budget, run_fsm
 from mp_gym.robot.spec import CONTROL_PERIOD
+from mp_gym.seeding import perturbation, seed_sequence, stream
 from mp_gym.translation import translate
 from mp_gym.vocabulary import Event, Primitive
 
 OBSERVATION_MODES = ("state", "blind", "depth")
 EVENTS = tuple(Event)
-#: Primitives after which a held object is expected in the hand.
-_HOLDING = (Primitive.TRANSPORT, Primitive.PLACE, Primitive.MOVE, Primitive.PUSH)
+#: The env's own streams (besides ``np_random`` and the robot's): see :meth:`PrimitiveEnv.stream`.
+ENV_STREAMS = ("approach", "faults", "perturb.pose")
 
 
 def _entry(step) -> dict | None:
@@ -112,6 +119,8 @@ class PrimitiveEnv(gym.Env):
         self._last_event: Event | None = None
         self._renderer = None
         self._viewer = None
+        self._streams: dict[str, np.random.Generator] | None = None  # derived at reset
+        self._perturb: int | None = None  # the MPGYM_PERTURB the streams were derived with
 
     # -- task hooks --------------------------------------------------------------------------------
 
@@ -120,7 +129,8 @@ class PrimitiveEnv(gym.Env):
         return {}
 
     def _sample_task(self) -> None:
-        """Sample the task at reset (object poses); ``self.np_random`` is seeded."""
+        """Sample the task at reset (object poses) from ``self.np_random`` (seeded); any other
+        draw comes from a stream of its own (:meth:`stream`)."""
 
     def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
         return {"primitive_cost": -self.primitive_cost}
@@ -192,18 +202,46 @@ class PrimitiveEnv(gym.Env):
 
     # -- gymnasium API ---------------------------------------------------------------------------
 
+    def stream(self, name: str) -> np.random.Generator:
+        """The generator of stream ``name``: ``task`` (``np_random``), one of
+        :data:`ENV_STREAMS`, ``robot`` or a sensor's ``noise.ft`` / ``noise.tactile`` /
+        ``noise.depth`` (see :mod:`mp_gym.seeding`). Valid after the first reset."""
+        if name == "task":
+            return self.np_random
+        if self._streams is None:
+            raise MpGymError(f"stream {name!r}: the env has no streams before its first reset")
+        streams = {**self._streams, **self.robot.streams()}
+        if name not in streams:
+            raise UnknownNameError(choices(name, ["task", *streams], "random stream"))
+        return streams[name]
+
+    def _reseed(self, seed: int | None) -> None:
+        """Derive every stream from the episode's seed when it is new (``reset(seed=s)``, the
+        first reset, or another ``MPGYM_PERTURB``); otherwise they continue."""
+        n = perturbation()
+        if seed is None and self._streams is not None and n == self._perturb:
+            return
+        seq = seed_sequence(self.np_random)  # the seed np_random was made from; not drawn
+        self._streams = {name: stream(seq, name, perturb=n) for name in ENV_STREAMS}
+        self.robot.reseed(seq)
+        self._perturb = n
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         import mujoco
 
+        from mp_gym.rollout import perturb_objects
+
         key = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, self._home)
         mujoco.mj_resetDataKeyframe(self.model, self.data, key)
-        self.robot.sensors.rng = self.np_random
-        self.robot.rng = self.np_random
+        self._reseed(seed)
         self._sample_task()
+        if self._perturb is not None:
+            perturb_objects(self.data, self.world, self._streams["perturb.pose"])
         mujoco.mj_forward(self.model, self.data)
         self.robot.reset()
         self.plant.reset()
+        self.factory.detector.reset()
         self._last_event = None
         info = {"event": None, "primitive": None, **self._task_info()}
         return self._get_obs(), info
@@ -212,20 +250,22 @@ class PrimitiveEnv(gym.Env):
         """Which primitives this embodiment can execute (sb3-contrib MaskablePPO)."""
         return np.array([p in self._supported for p in Primitive], dtype=bool)
 
-    def _one_state_asm(self, state: State, holding: bool) -> ASM:
-        transitions = [Transition("action", "done", (Event.SUCCESS,))]
-        if holding:
-            transitions.append(Transition("action", "failed", (Event.GRASP_LOST,)))
+    def _one_state_asm(self, state: State) -> ASM:
+        # the events mean what they mean in any ASM: a detected grasp loss interrupts a motion;
+        # a grasp that ends without a stable grasp completes (success comes first) with
+        # grasp_lost among info["events"]
         return ASM(
             "env_step",
             (state, State("done", "success"), State("failed", "failure")),
-            tuple(transitions),
+            (
+                Transition("action", "done", (Event.SUCCESS,)),
+                Transition("action", "failed", (Event.GRASP_LOST,)),
+            ),
         )
 
     def step(self, action):
         primitive, params = decode_action(action, self.action_space)
-        holding = primitive in _HOLDING and self.factory.detector.stable()
-        asm = self._one_state_asm(action_state(primitive, params), holding)
+        asm = self._one_state_asm(action_state(primitive, params))
         detail = ""
         try:
             fsm = translate(asm, self.factory)
@@ -298,6 +338,10 @@ class PrimitiveEnv(gym.Env):
             "kwargs": self._task_kwargs(),
             "physics": state,
             "rng": self._np_random,
+            "streams": None if self._streams is None else dict(self._streams),
+            "robot_streams": self.robot.streams(),
+            "noise_samples": dict(self.robot.sensors.samples),
+            "perturb": self._perturb,
             "episode": episode,
         }
 
@@ -311,7 +355,9 @@ class PrimitiveEnv(gym.Env):
         mujoco.mj_forward(self.model, self.data)
         self.robot.reset()
         self._np_random = saved["rng"]
-        self.robot.rng = self.robot.sensors.rng = self._np_random
+        self._streams, self._perturb = saved["streams"], saved["perturb"]
+        self.robot.set_streams(saved["robot_streams"])
+        self.robot.sensors.samples = dict(saved["noise_samples"])
         episode = dict(saved["episode"])
         self.plant.time, self.plant.physics_steps = episode.pop("plant_clock")
         for key, value in episode.items():

@@ -237,7 +237,9 @@ class GraspRobustnessEnv(PrimitiveEnv):
 
         mujoco.mj_forward(self.model, self.data)
         self._success = self._lost = False
-        self.approach = estimate_top_grasp(self, self.approach_height, self.approach_error, rng)
+        self.approach = estimate_top_grasp(
+            self, self.approach_height, self.approach_error, self.stream("approach")
+        )
 
     def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
         terms = super()._reward_terms(step, primitive)

@@ -11,6 +11,10 @@ A run is bounded by ``MAX_ATTEMPTS`` attempts (and ``MAX_PRIMITIVES`` primitives
 reaches the bound is not emptied, and its unfinished level is left out of the means (its count is
 a lower bound; ``trials`` holds it as ``censored``). The random blind strategy's end is the
 paper's "person": the ground truth that the box is empty.
+
+Several experiment seeds (``--seeds 0,1,2``) run 10 fresh boxes each and are pooled: the mean
+attempts per object carries a percentile bootstrap interval over runs, the fraction of removed
+objects delivered to the tray a Wilson interval, and ``per_seed`` keeps each seed's numbers.
 """
 
 from __future__ import annotations
@@ -18,6 +22,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+
+from mp_gym.experiments import provenance_line, seed_list
+from mp_gym.experiments.stats import bootstrap_mean, bootstrap_ratio, fmt, lowest, rounded, wilson
 
 NAME = "box-empty"
 DEFAULT_TRIALS = 10  # runs per strategy (the paper: 10 x 3 = 30)
@@ -54,14 +61,23 @@ def trial_specs(
                     "object_seed": int(seed) * 1000 + run,  # which objects
                     "seed": int(seed) * 1000 + run,  # their poses, sensor noise
                     "strategy_seed": int(seed) * 1000 + 500 + run,
+                    "experiment_seed": int(seed),
                 }
             )
     return specs
 
 
-def run_trial(spec: dict) -> dict:
-    import time
+#: Relative wall time of a run per object (measured, baselines/results/box_empty.json: random
+#: blind 17.4 attempts per object, blind exploration 4.2, vision 2.6): the runner starts the
+#: long runs first so that no worker is left with a random blind run at the end.
+_COST = {"random_blind": 17.0, "blind_exploration": 4.0, "vision": 2.5}
 
+
+def expected_cost(spec: dict) -> float:
+    return _COST.get(spec["strategy"], 1.0) * spec["objects"]
+
+
+def run_trial(spec: dict) -> dict:
     import gymnasium as gym
 
     import mp_gym  # noqa: F401  (registers the environments)
@@ -74,93 +90,137 @@ def run_trial(spec: dict) -> dict:
     env = gym.make("BoxEmpty-Tombatossals-v0", objects=objects, max_episode_steps=10**7)
     env.reset(seed=spec["seed"])
     strategy = CLASSES[spec["strategy"]](np.random.default_rng(spec["strategy_seed"]))
-    start = time.perf_counter()
     result = empty_box(env, strategy, max_attempts=MAX_ATTEMPTS, max_primitives=MAX_PRIMITIVES)
     env.close()
+    return {**spec, "object_kinds": list(objects), **result}
+
+
+def _counted(r: dict) -> int:
+    """The attempts of a run counted in the means (its unfinished level's are censored)."""
+    return sum(r["attempts_by_remaining"].values())
+
+
+def _removed(r: dict) -> int:
+    return r["objects"] - r["left_in_box"]
+
+
+def _totals(runs: list[dict]) -> dict:
+    removed = sum(_removed(r) for r in runs)
     return {
-        **spec,
-        "object_kinds": list(objects),
-        **result,
-        "wall_s": round(time.perf_counter() - start, 1),
+        "runs": len(runs),
+        "emptied": sum(bool(r["emptied"]) for r in runs),
+        # of the objects out of the box, how many rest in the tray (the rest were dropped on
+        # the way)
+        "removed": removed,
+        "delivered": sum(r["delivered"] for r in runs),
+        "mean_attempts_per_object": (
+            round(sum(_counted(r) for r in runs) / removed, 3) if removed else None
+        ),
     }
 
 
-def summarize(results: list[dict], seed: int) -> dict:
+def _strategy(runs: list[dict], seeds: list[int]) -> dict:
+    levels: dict[str, list[int]] = {}
+    for r in runs:
+        for k, v in r["attempts_by_remaining"].items():
+            levels.setdefault(str(k), []).append(v)
+    n_objects = max(r["objects"] for r in runs)
+    order = [str(k) for k in range(n_objects, 0, -1) if str(k) in levels]
+    totals = _totals(runs)
+    removed, delivered = totals["removed"], totals["delivered"]
+    return {
+        **totals,
+        "mean_attempts_per_object_ci95": rounded(
+            bootstrap_ratio([_counted(r) for r in runs], [_removed(r) for r in runs])
+        ),
+        "delivered_fraction": round(delivered / removed, 3) if removed else None,
+        # a dropped object is not delivered: never more than were removed
+        "delivered_fraction_ci95": (
+            rounded(wilson(min(delivered, removed), removed)) if removed else None
+        ),
+        "attempts_by_remaining": {
+            k: [round(float(np.mean(levels[k])), 3), round(float(np.std(levels[k])), 3)]
+            for k in order
+        },
+        "attempts_by_remaining_ci95": {k: rounded(bootstrap_mean(levels[k])) for k in order},
+        "per_seed": {
+            str(seed): _totals(mine)
+            for seed in seeds
+            if (mine := [r for r in runs if r.get("experiment_seed", seeds[0]) == seed])
+        },
+    }
+
+
+def summarize(results: list[dict], seeds: int | list[int]) -> dict:
+    """The JSON document of ``results`` (the runs of every seed in ``seeds``, pooled)."""
+    seeds = seed_list(seeds)
     strategies = {}
     for name in STRATEGIES:
         runs = [r for r in results if r["strategy"] == name]
-        if not runs:
-            continue
-        levels: dict[str, list[int]] = {}
-        for r in runs:
-            for k, v in r["attempts_by_remaining"].items():
-                levels.setdefault(k, []).append(v)
-        removed = sum(r["objects"] - r["left_in_box"] for r in runs)
-        counted = sum(sum(r["attempts_by_remaining"].values()) for r in runs)
-        n_objects = max(r["objects"] for r in runs)
-        strategies[name] = {
-            "runs": len(runs),
-            "emptied": sum(bool(r["emptied"]) for r in runs),
-            # of the objects out of the box, how many were placed in the tray (the rest were
-            # dropped on the way)
-            "removed": removed,
-            "in_tray": sum(r["delivered"] for r in runs),
-            "mean_attempts_per_object": round(counted / removed, 3) if removed else float("nan"),
-            "attempts_by_remaining": {
-                str(k): [
-                    round(float(np.mean(levels[str(k)])), 3),
-                    round(float(np.std(levels[str(k)])), 3),
-                ]
-                for k in range(n_objects, 0, -1)
-                if str(k) in levels
-            },
-        }
+        if runs:
+            strategies[name] = _strategy(runs, seeds)
+    keys = (
+        "strategy",
+        "run",
+        "experiment_seed",
+        "seed",
+        "object_kinds",
+        "attempts",
+        "emptied",
+        "left_in_box",
+        "delivered",
+        "stopped",
+        "primitives",
+        "attempts_by_remaining",
+    )
     return {
         "strategies": strategies,
-        "seed": seed,
+        "seeds": seeds,
+        **({"seed": seeds[0]} if len(seeds) == 1 else {}),
         "paper": PAPER,
-        "headline": _headline(strategies),
+        "headline": _headline(strategies, seeds),
         "attempt_bound": MAX_ATTEMPTS,
         "trials": [
-            {
-                k: r[k]
-                for k in (
-                    "strategy",
-                    "run",
-                    "object_kinds",
-                    "attempts",
-                    "emptied",
-                    "left_in_box",
-                    "delivered",
-                    "stopped",
-                    "primitives",
-                    "slides",
-                    "wall_s",
-                    "attempts_by_remaining",
-                )
-            }
-            | {"censored": r["attempts"] - sum(r["attempts_by_remaining"].values())}
+            {k: r.get(k, seeds[0] if k == "experiment_seed" else None) for k in keys}
+            | {"censored": r["attempts"] - _counted(r)}
             | {"slides": r.get("slides", 0)}
             for r in results
         ],
     }
 
 
-def _headline(strategies: dict) -> str:
+def _label(name: str) -> str:
+    return name.replace("_", " ")
+
+
+def _headline(strategies: dict, seeds: list[int] | None = None) -> str:
     parts = [
-        f"{name.replace('_', ' ')} {s['emptied']}/{s['runs']} emptied, "
-        f"{s['mean_attempts_per_object']:.2f} attempts/object"
+        f"{_label(name)} {s['emptied']}/{s['runs']} emptied, "
+        f"{_number(s['mean_attempts_per_object'])} "
+        f"{fmt(s.get('mean_attempts_per_object_ci95'), 2)} attempts/object"
         for name, s in strategies.items()
     ]
     text = "; ".join(parts)
+    if seeds and len(seeds) > 1:
+        text = f"seeds {','.join(map(str, seeds))}: " + text
     if {"vision", "random_blind", "blind_exploration"} <= set(strategies):
-        v = strategies["vision"]["mean_attempts_per_object"]
-        fewest = all(
-            v < strategies[o]["mean_attempts_per_object"]
-            for o in ("random_blind", "blind_exploration")
+        verdict, others = lowest(
+            {n: s["mean_attempts_per_object"] for n, s in strategies.items()},
+            {n: s.get("mean_attempts_per_object_ci95") for n, s in strategies.items()},
+            "vision",
         )
-        text += " (vision fewest, as the paper)" if fewest else " (vision NOT fewest)"
+        names = " and ".join(_label(o) for o in others)
+        if verdict == "disjoint":
+            text += " (vision fewest (intervals disjoint), as the paper)"
+        elif verdict == "overlap":
+            text += f" (vision's mean lowest, intervals overlap with {names})"
+        else:
+            text += f" (vision NOT fewest: {names} as few or fewer)"
     return text
+
+
+def _number(value, digits: int = 2) -> str:
+    return "?" if value is None or value != value else f"{value:.{digits}f}"
 
 
 def _slides(summary: dict) -> dict[str, int]:
@@ -171,42 +231,69 @@ def _slides(summary: dict) -> dict[str, int]:
     return out
 
 
+def _per_level(s: dict, k: str) -> str:
+    v = s["attempts_by_remaining"].get(k)
+    if not v:
+        return "-"
+    ci = s.get("attempts_by_remaining_ci95", {}).get(k)
+    return f"{v[0]:.2f} {fmt(ci, 2)}" if ci else f"{v[0]:.2f} ± {v[1]:.2f}"
+
+
 def write_report(summary: dict, out_dir: Path) -> list[Path]:
     out_dir = Path(out_dir)
     strategies = summary["strategies"]
     paper = summary["paper"]
+    seeds = summary.get("seeds", [summary.get("seed")])
+    levels = ("5", "4", "3", "2", "1")
     lines = [
         "# Box emptying (Sec. 5.2, Fig. 17)",
         "",
-        f"Seed {summary['seed']}; attempt bound {summary.get('attempt_bound')} per run; "
-        f"{summary.get('wall_time_s', '?')} s wall on {summary.get('workers', '?')} workers.",
+        f"Seeds {', '.join(map(str, seeds))}; attempt bound {summary.get('attempt_bound')} per "
+        f"run. {provenance_line(summary)}",
         "",
-        "| strategy | emptied | paper | attempts / object | "
-        + " | ".join(f"{k} left (mean ± std)" for k in ("5", "4", "3", "2", "1"))
-        + " | removed: in the tray |",
-        "|---|---|---|---|" + "---|" * 6,
+        "Intervals are 95 %: attempts per object and the per-level means by a percentile "
+        "bootstrap over runs, the delivered fraction by Wilson's score interval.",
+        "",
+        "| strategy | runs | emptied | removed | delivered (fraction [ci]) "
+        "| attempts/object [ci] | " + " | ".join(f"{k} left (mean [ci])" for k in levels) + " |",
+        "|---|---|---|---|---|---|" + "---|" * len(levels),
     ]
     for name, s in strategies.items():
-        cells = []
-        for k in ("5", "4", "3", "2", "1"):
-            v = s["attempts_by_remaining"].get(k)
-            cells.append(f"{v[0]:.2f} ± {v[1]:.2f}" if v else "-")
         lines.append(
-            f"| {name} | {s['emptied']}/{s['runs']} | {paper['emptied'][name]}/"
-            f"{paper['runs_per_strategy']} | {s['mean_attempts_per_object']:.2f} | "
-            + " | ".join(cells)
-            + f" | {s.get('removed', '?')}: {s.get('in_tray', '?')} |"
+            f"| {name} | {s['runs']} | {s['emptied']}/{s['runs']} | {s['removed']} | "
+            f"{s['delivered']} ({_number(s.get('delivered_fraction'))} "
+            f"{fmt(s.get('delivered_fraction_ci95'), 2)}) | "
+            f"{_number(s['mean_attempts_per_object'])} "
+            f"{fmt(s.get('mean_attempts_per_object_ci95'), 2)} | "
+            + " | ".join(_per_level(s, k) for k in levels)
+            + " |"
         )
+    if len(seeds) > 1:
+        lines += [
+            "",
+            "Per seed:",
+            "",
+            "| strategy | seed | runs | emptied | removed | delivered | attempts/object |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for name, s in strategies.items():
+            for seed, t in s.get("per_seed", {}).items():
+                lines.append(
+                    f"| {name} | {seed} | {t['runs']} | {t['emptied']}/{t['runs']} | "
+                    f"{t['removed']} | {t['delivered']} | "
+                    f"{_number(t['mean_attempts_per_object'])} |"
+                )
     lines += [
         "",
-        f"Paper: all three emptied the box 10/10; vision needed the fewest attempts; the random "
-        f"blind method's std with one object left was {paper['random_blind_std_one_left']} (the "
+        f"Paper: all three emptied the box {paper['emptied']['vision']}/"
+        f"{paper['runs_per_strategy']}; vision needed the fewest attempts; the random blind "
+        f"method's std with one object left was {paper['random_blind_std_one_left']} (the "
         "figure's means are not in the text).",
         "",
         f"**{summary['headline']}**",
         "",
         "Slides (an object slid off a wall with the hook, each counted as an attempt): "
-        + ", ".join(f"{name.replace('_', ' ')} {n}" for name, n in _slides(summary).items())
+        + ", ".join(f"{_label(name)} {n}" for name, n in _slides(summary).items())
         + ".",
         "",
     ]
@@ -219,26 +306,35 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6, 4))
-    offsets = {"random_blind": -0.2, "blind_exploration": 0.0, "vision": 0.2}
-    for name, s in strategies.items():
+    # the x axis is inverted (5 objects left first): the first strategy gets the largest offset,
+    # so that the bars of a level stand left to right in the legend's order
+    width = 0.8 / max(1, len(strategies))
+    centre = (len(strategies) - 1) / 2
+    for i, (name, s) in enumerate(strategies.items()):
         ks = sorted((int(k) for k in s["attempts_by_remaining"]), reverse=True)
-        mean = [s["attempts_by_remaining"][str(k)][0] for k in ks]
-        std = [s["attempts_by_remaining"][str(k)][1] for k in ks]
+        mean = np.array([s["attempts_by_remaining"][str(k)][0] for k in ks])
+        cis = s.get("attempts_by_remaining_ci95", {})
+        lo, hi = [], []
+        for k, m in zip(ks, mean, strict=True):
+            ci = cis.get(str(k))
+            std = s["attempts_by_remaining"][str(k)][1]
+            a, b = (ci[0], ci[1]) if ci else (m - std, m + std)
+            lo.append(max(0.0, m - max(0.0, a)))  # attempts are not negative
+            hi.append(max(0.0, b - m))
         ax.bar(
-            np.array(ks) + offsets.get(name, 0.0),
+            np.array(ks) + (centre - i) * width,
             mean,
-            width=0.2,
-            # attempts are not negative: the lower bar stops at zero
-            yerr=[np.minimum(std, mean), std],
+            width=width,
+            yerr=[lo, hi],
             capsize=3,
-            label=name.replace("_", " "),
+            label=_label(name),
         )
     ax.set_xlabel("objects remaining in the box")
-    ax.set_ylabel("attempts per object (mean, std)")
-    ax.set_title("Box emptying: attempts vs objects remaining (cf. Fig. 17)")
-    ax.set_ylim(bottom=0)
+    ax.set_ylabel("attempts per object (mean, 95 % interval)")
+    ax.set_title("Box emptying: attempts vs objects remaining (cf. Fig. 17)", fontsize=10)
+    ax.set_ylim(0, ax.get_ylim()[1] * 1.15)  # room for the legend above the bars
     ax.invert_xaxis()
-    ax.legend()
+    ax.legend(ncols=len(strategies), loc="upper center", fontsize=8)
     fig.tight_layout()
     png = out_dir / "box_empty.png"
     fig.savefig(png, dpi=120)

@@ -5,7 +5,8 @@ A run executes ``asm/push_away.xml`` then ``asm/pick_and_place.xml`` on one embo
 world its ``<environment>`` describes, with the run's seed moving the real objects up to 1 cm off
 the believed poses (``mp_gym.rollout``). A run succeeds when both ASMs reach their success state
 (the paradigm's own, sensed outcome). Beside it the physics is checked: the pushed object moved
-at least 8 cm, and the placed object rests upright in the tray area (``verified``).
+at least 8 cm, and the placed object rests upright in the tray area (``verified``). Each robot's
+counts carry their 95 % Wilson intervals; several seeds pool their runs (``per_seed`` apart).
 """
 
 from __future__ import annotations
@@ -13,6 +14,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+
+from mp_gym.experiments import provenance_line, seed_list
+from mp_gym.experiments.stats import fmt, rounded, wilson
 
 NAME = "cross-embodiment"
 DEFAULT_TRIALS = 10  # runs per embodiment (the paper showed one of each; 10 is our bar)
@@ -22,7 +26,7 @@ EMBODIMENTS = ("tombatossals", "melfa")
 
 def trial_specs(trials: int, seed: int) -> list[dict]:
     return [
-        {"embodiment": e, "run": r, "seed": seed * 1000 + r}
+        {"embodiment": e, "run": r, "seed": int(seed) * 1000 + r, "experiment_seed": int(seed)}
         for e in EMBODIMENTS
         for r in range(trials)
     ]
@@ -66,32 +70,53 @@ def run_trial(spec: dict) -> dict:
         "pick_outcome": pick.outcome,
         "success": push.outcome == "success" and pick.outcome == "success",
         "verified": pushed and placed,
-        "wall_s": round(push.wall_time + pick.wall_time, 3),
         "steps": [s.state for s in push.steps] + [s.state for s in pick.steps],
     }
 
 
-def summarize(results: list[dict], seed: int) -> dict:
+def _counts(rows: list[dict]) -> dict:
+    return {
+        "runs": len(rows),
+        "success": sum(bool(r["success"]) for r in rows),
+        "verified": sum(bool(r["verified"]) for r in rows),
+    }
+
+
+def summarize(results: list[dict], seeds: int | list[int]) -> dict:
+    """The JSON document of ``results`` (the runs of every seed in ``seeds``, pooled)."""
+    seeds = seed_list(seeds)
     by = {}
     for embodiment in EMBODIMENTS:
         rows = [r for r in results if r["embodiment"] == embodiment]
+        counts = _counts(rows)
+        n = counts["runs"]
         by[embodiment] = {
-            "runs": len(rows),
-            "success": sum(r["success"] for r in rows),
-            "verified": sum(r["verified"] for r in rows),
+            **counts,
+            "success_ci95": rounded(wilson(counts["success"], n)) if n else None,
+            "verified_ci95": rounded(wilson(counts["verified"], n)) if n else None,
             "push_success": sum(r["push_outcome"] == "success" for r in rows),
             "pick_success": sum(r["pick_outcome"] == "success" for r in rows),
+            "per_seed": {
+                str(seed): _counts(mine)
+                for seed in seeds
+                if (mine := [r for r in rows if r.get("experiment_seed", seeds[0]) == seed])
+            },
         }
     headline = ", ".join(
-        f"{e} {v['success']}/{v['runs']} (verified {v['verified']})" for e, v in by.items()
+        f"{e} {v['success']}/{v['runs']} {fmt(v['success_ci95'], 0, scale=100.0)} % "
+        f"(verified {v['verified']})"
+        for e, v in by.items()
     )
+    if len(seeds) > 1:
+        headline = f"seeds {','.join(map(str, seeds))}: " + headline
     return {
         "asms": [f"asm/{a}" for a in ASMS],
         "embodiments": by,
-        "seed": seed,
+        "seeds": seeds,
+        **({"seed": seeds[0]} if len(seeds) == 1 else {}),
         "paper": "Sec. 5.3: both ASMs ran unchanged on both platforms (one run shown each)",
         "headline": headline,
-        "runs": results,
+        "runs": [{k: v for k, v in r.items() if k != "wall_s"} for r in results],
     }
 
 
@@ -99,15 +124,18 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
     lines = [
         "# Cross-embodiment (Sec. 5.3): the same ASM files on both robots",
         "",
-        f"ASMs: {', '.join(summary['asms'])} (unchanged); seed {summary['seed']}.",
+        f"ASMs: {', '.join(summary['asms'])} (unchanged); seeds "
+        f"{', '.join(map(str, summary.get('seeds', [summary.get('seed')])))}. "
+        f"{provenance_line(summary)}",
         "",
-        "| embodiment | runs | both ASMs succeeded | verified in physics | push_away | "
-        "pick_and_place |",
+        "| embodiment | runs | both ASMs succeeded [95 % Wilson interval] | verified in physics | "
+        "push_away | pick_and_place |",
         "|---|---|---|---|---|---|",
     ]
     for name, v in summary["embodiments"].items():
+        ci = fmt(v.get("success_ci95"), 0, scale=100.0)
         lines.append(
-            f"| {name} | {v['runs']} | {v['success']} | {v['verified']} | "
+            f"| {name} | {v['runs']} | {v['success']} ({ci} %) | {v['verified']} | "
             f"{v['push_success']} | {v['pick_success']} |"
         )
     lines += ["", "Paper: one run of each ASM on each platform (Fig. 18-19), both succeeded.", ""]

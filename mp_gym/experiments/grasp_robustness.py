@@ -12,6 +12,9 @@ move to the estimated approach (position, direction and roll of the estimate), g
 condition's controller, transport 18 cm up. Success is the env's own: after the transport the
 object is held stable (tactile and finger joints) with the hand at least ``lift_height`` above
 the table. Both controllers see the same seeds, so the same object poses and the same errors.
+
+Every success rate carries its 95 % Wilson score interval (``ci95``); several experiment seeds
+(``--seeds 0,1,2``) pool their trials, and ``per_seed`` keeps each seed's rate.
 """
 
 from __future__ import annotations
@@ -19,6 +22,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+
+from mp_gym.experiments import provenance_line, seed_list
+from mp_gym.experiments.stats import fmt, rounded, wilson
 
 NAME = "grasp-robustness"
 DEFAULT_TRIALS = 10  # trials per object per condition: 10 x 10 x 4 = 400 (the paper's Table 4)
@@ -55,9 +61,16 @@ def trial_specs(trials: int, seed: int, objects=None) -> list[dict]:
                         "object": obj,
                         "trial": t,
                         "seed": int(seed) * 100_000 + k * 1000 + t,
+                        "experiment_seed": int(seed),
                     }
                 )
     return specs
+
+
+def expected_cost(spec: dict) -> float:
+    """The robust grasp's state may take 25 s of simulated time (it retries), the naive's 10 s:
+    the runner starts the robust trials first."""
+    return 2.5 if spec["condition"].startswith("robust") else 1.0
 
 
 def _tilt_of(direction) -> tuple[float, float]:
@@ -113,34 +126,50 @@ def run_trial(spec: dict) -> dict:
         env.close()
 
 
-def summarize(results: list[dict], seed: int) -> dict:
+def _count(rows: list[dict]) -> dict:
+    success, n = sum(bool(r["success"]) for r in rows), len(rows)
+    return {
+        "success": success,
+        "trials": n,
+        "rate": round(success / n, 3) if n else None,
+        "ci95": rounded(wilson(success, n)) if n else None,
+    }
+
+
+def summarize(results: list[dict], seeds: int | list[int]) -> dict:
+    """The JSON document of ``results`` (the trials of every seed in ``seeds``, pooled)."""
+    seeds = seed_list(seeds)
     objects = list(dict.fromkeys(r["object"] for r in results))
     conditions = {}
     for condition in CONDITIONS:
         rows = [r for r in results if r["condition"] == condition]
-        per_object = {}
-        for obj in objects:
-            mine = [r for r in rows if r["object"] == obj]
-            per_object[obj] = {"success": sum(r["success"] for r in mine), "trials": len(mine)}
         conditions[condition] = {
-            "success": sum(r["success"] for r in rows),
-            "trials": len(rows),
-            "per_object": per_object,
+            **_count(rows),
+            "per_object": {o: _count([r for r in rows if r["object"] == o]) for o in objects},
+            "per_seed": {
+                str(seed): {k: v for k, v in _count(mine).items() if k != "ci95"}
+                for seed in seeds
+                if (mine := [r for r in rows if r.get("experiment_seed", seeds[0]) == seed])
+            },
         }
 
-    def rate(c: str) -> float:
-        n = conditions[c]["trials"]
-        return 100.0 * conditions[c]["success"] / n if n else 0.0
+    def rate(c: str) -> str:
+        entry = conditions[c]
+        if not entry["trials"]:
+            return "- %"
+        return f"{100.0 * entry['rate']:.0f} % {fmt(entry['ci95'], 0, scale=100.0)}"
 
+    where = f", seeds {','.join(map(str, seeds))}" if len(seeds) > 1 else ""
     headline = (
-        f"Tombatossals, {len(objects)} objects: naive {rate('naive'):.0f} %, robust "
-        f"{rate('robust'):.0f} %, naive + error {rate('naive+error'):.0f} %, robust + error "
-        f"{rate('robust+error'):.0f} % (paper: 88 / 99 / 19 / 59 %)"
+        f"Tombatossals, {len(objects)} objects{where}: naive {rate('naive')}, robust "
+        f"{rate('robust')}, naive + error {rate('naive+error')}, robust + error "
+        f"{rate('robust+error')} (95 % intervals; paper: 88 / 99 / 19 / 59 %)"
     )
     return {
         "conditions": conditions,
         "error": dict(ERROR),
-        "seed": seed,
+        "seeds": seeds,
+        **({"seed": seeds[0]} if len(seeds) == 1 else {}),
         "paper": PAPER,
         "headline": headline,
     }
@@ -150,24 +179,35 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
     out_dir = Path(out_dir)
     conditions = summary["conditions"]
     objects = list(next(iter(conditions.values()))["per_object"])
+    seeds = summary.get("seeds", [summary.get("seed")])
     lines = [
         "# Grasp robustness (Sec. 5.1, Table 4 and Fig. 12)",
         "",
         summary["headline"],
         "",
         f"Error: uniform, {summary['error']['position_m'] * 100:.0f} cm per axis and "
-        f"{summary['error']['rotation_deg']} degrees about each axis; seed {summary['seed']}"
-        + (f"; wall time {summary['wall_time_s']} s" if "wall_time_s" in summary else "")
-        + (f" on {summary['workers']} workers." if "workers" in summary else "."),
+        f"{summary['error']['rotation_deg']} degrees about each axis; seeds "
+        f"{', '.join(map(str, seeds))}. {provenance_line(summary)}",
         "",
-        "| condition | stable grasps | failures | success | paper |",
+        "| condition | stable grasps | failures | success [95 % Wilson interval] | paper |",
         "|---|---|---|---|---|",
     ]
     for c in CONDITIONS:
         s, n = conditions[c]["success"], conditions[c]["trials"]
         p = summary["paper"][c]
         pct = 100.0 * s / n if n else 0.0
-        lines.append(f"| {c} | {s} | {n - s} | {pct:.0f} % | {p['success']} % |")
+        ci = fmt(conditions[c].get("ci95"), 0, scale=100.0)
+        lines.append(f"| {c} | {s} | {n - s} | {pct:.0f} % {ci} | {p['success']} % |")
+    if len(seeds) > 1:
+        lines += ["", "Per seed (stable grasps / trials):", ""]
+        lines.append("| seed | " + " | ".join(CONDITIONS) + " |")
+        lines.append("|---|" + "---|" * len(CONDITIONS))
+        for seed in map(str, seeds):
+            cells = []
+            for c in CONDITIONS:
+                t = conditions[c].get("per_seed", {}).get(seed)
+                cells.append(f"{t['success']}/{t['trials']}" if t else "-")
+            lines.append(f"| {seed} | " + " | ".join(cells) + " |")
     lines += ["", "Per object (stable grasps / trials):", ""]
     lines.append("| object | " + " | ".join(CONDITIONS) + " |")
     lines.append("|---|" + "---|" * len(CONDITIONS))

@@ -1,5 +1,11 @@
 """Run an experiment's trials in parallel worker processes (or on a Ray cluster) and write its
-results: ``<out>/<name>.json``, ``<name>.md`` and the PNG plots."""
+results: ``<out>/<name>.json``, ``<name>.md`` and the PNG plots.
+
+The trials of every seed run as one list: the costliest first (where the experiment module says
+which are, ``expected_cost(spec)``), their results gathered in spec order, so that the JSON is
+the same for any number of workers. Only ``"provenance"`` and ``"timing"`` differ between two
+runs of the same seeds.
+"""
 
 from __future__ import annotations
 
@@ -8,46 +14,149 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from types import ModuleType
 
 from mp_gym.errors import MpGymError
 from mp_gym.experiments import experiment
 
 
+def parse_seeds(text: str) -> list[int]:
+    """``"0,1,2"`` as ``[0, 1, 2]``: distinct non-negative integers, at least one."""
+    parts = [p.strip() for p in str(text).split(",")]
+    try:
+        seeds = [int(p) for p in parts]
+    except ValueError:
+        raise MpGymError(f"seeds {text!r}: expected comma-separated integers, e.g. 0,1,2") from None
+    return _checked_seeds(seeds)
+
+
+def _checked_seeds(seeds: Sequence[int]) -> list[int]:
+    seeds = [int(s) for s in seeds]
+    if not seeds:
+        raise MpGymError("seeds: give at least one")
+    negative = [s for s in seeds if s < 0]
+    if negative:
+        raise MpGymError(f"seeds must be non-negative, got {negative[0]}")
+    repeated = sorted({s for s in seeds if seeds.count(s) > 1})
+    if repeated:
+        raise MpGymError(f"seed {repeated[0]} is given twice: each seed runs its trials once")
+    return seeds
+
+
+def _resolve_seeds(seed: int | None, seeds: Sequence[int] | str | None) -> list[int]:
+    if seed is not None and seeds is not None:
+        raise MpGymError("give --seed or --seeds, not both")
+    if seeds is None:
+        return _checked_seeds([0 if seed is None else seed])
+    if isinstance(seeds, str):
+        return parse_seeds(seeds)
+    return _checked_seeds(list(seeds))
+
+
+def check_out_dir(out: str | os.PathLike, name: str | None = None) -> Path:
+    """Raise :class:`MpGymError` unless ``out`` is (or can be made) a writable directory; runs
+    before any trial so that a bad ``--out`` costs nothing."""
+    path = Path(out)
+    if path.exists():
+        if not path.is_dir():
+            raise MpGymError(f"--out {path}: is a file, not a directory")
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise MpGymError(f"--out {path}: the directory is not writable")
+        if name is not None:
+            target = path / f"{name.replace('-', '_')}.json"
+            if target.is_dir():
+                raise MpGymError(f"--out {path}: {target} is a directory, not a file")
+        return path
+    for ancestor in path.absolute().parents:
+        if ancestor.exists():
+            if not ancestor.is_dir():
+                raise MpGymError(f"--out {path}: lies under {ancestor}, which is a file")
+            if not os.access(ancestor, os.W_OK | os.X_OK):
+                raise MpGymError(f"--out {path}: cannot be created, {ancestor} is not writable")
+            return path
+    raise MpGymError(f"--out {path}: no existing folder above it")
+
+
+def _check_distinct(specs: Sequence[dict]) -> None:
+    """Two trials of different seeds must not draw the same randomness (same spec but for the
+    run index): e.g. box emptying's seeds ``seed * 1000 + run`` meet with 1000 or more trials."""
+    seen: dict[str, dict] = {}
+    for spec in specs:
+        key = json.dumps(
+            {k: v for k, v in spec.items() if k not in ("run", "trial", "experiment_seed")},
+            sort_keys=True,
+            default=str,
+        )
+        if key in seen:
+            raise MpGymError(
+                f"seeds {seen[key].get('experiment_seed')} and {spec.get('experiment_seed')} give "
+                "the same trial: use fewer trials or seeds further apart"
+            )
+        seen[key] = spec
+
+
+def _schedule(module: ModuleType, specs: Sequence[dict]) -> list[int]:
+    """The order to start the trials in: the costliest first, else spec order."""
+    cost = getattr(module, "expected_cost", None)
+    order = list(range(len(specs)))
+    if cost is None:
+        return order
+    return sorted(order, key=lambda i: -float(cost(specs[i])))  # stable: ties in spec order
+
+
+def _timed(function: Callable, spec: dict) -> tuple[dict, float]:
+    start = time.perf_counter()
+    result = function(spec)
+    return result, time.perf_counter() - start
+
+
 def _pool_map(
-    function: Callable, specs: Sequence[dict], workers: int, progress: bool, label: str
-) -> list[dict]:
+    function: Callable,
+    specs: Sequence[dict],
+    order: Sequence[int],
+    workers: int,
+    progress: bool,
+    label: str,
+) -> tuple[list[dict], list[float]]:
     from tqdm import tqdm
 
     bar = tqdm(total=len(specs), desc=label, unit="trial", disable=not progress, leave=True)
     results: list[dict | None] = [None] * len(specs)
+    seconds = [0.0] * len(specs)
     try:
         if workers <= 1:
-            for i, spec in enumerate(specs):
-                results[i] = function(spec)
+            for i in order:
+                results[i], seconds[i] = _timed(function, specs[i])
                 bar.update()
         else:
             import multiprocessing as mp
 
-            # fork: workers inherit the imported modules (MuJoCo is not threaded, nothing shared)
+            # fork: workers inherit the imported modules (MuJoCo is not threaded, nothing shared);
+            # chunks of one trial, handed out in ``order``
             with mp.get_context("fork").Pool(workers) as pool:
-                for i, result in pool.imap_unordered(
-                    _indexed, [(function, i, s) for i, s in enumerate(specs)]
+                for i, result, wall in pool.imap_unordered(
+                    _indexed, [(function, i, specs[i]) for i in order]
                 ):
-                    results[i] = result
+                    results[i], seconds[i] = result, wall
                     bar.update()
     finally:
         bar.close()
-    return results  # type: ignore[return-value]
+    return results, seconds  # type: ignore[return-value]
 
 
 def _indexed(job):
     function, index, spec = job
-    return index, function(spec)
+    return index, *_timed(function, spec)
 
 
 def _ray_map(
-    function: Callable, specs: Sequence[dict], address: str | None, progress: bool, label: str
-) -> list[dict]:
+    function: Callable,
+    specs: Sequence[dict],
+    order: Sequence[int],
+    address: str | None,
+    progress: bool,
+    label: str,
+) -> tuple[list[dict], list[float]]:
     try:
         import ray
     except ImportError:
@@ -58,16 +167,18 @@ def _ray_map(
     if started:
         ray.init(address=address, include_dashboard=False, log_to_driver=False)
     try:
-        remote = ray.remote(function)
-        pending = {remote.remote(spec): i for i, spec in enumerate(specs)}
+        remote = ray.remote(_timed)
+        pending = {remote.remote(function, specs[i]): i for i in order}
         results: list[dict | None] = [None] * len(specs)
+        seconds = [0.0] * len(specs)
         with tqdm(total=len(specs), desc=label, unit="trial", disable=not progress) as bar:
             while pending:
                 done, _ = ray.wait(list(pending), num_returns=1)
                 for ref in done:
-                    results[pending.pop(ref)] = ray.get(ref)
+                    i = pending.pop(ref)
+                    results[i], seconds[i] = ray.get(ref)
                     bar.update()
-        return results  # type: ignore[return-value]
+        return results, seconds  # type: ignore[return-value]
     finally:
         if started:
             ray.shutdown()
@@ -78,35 +189,69 @@ def run_experiment(
     *,
     trials: int | None = None,
     workers: int | None = None,
-    seed: int = 0,
+    seed: int | None = None,
+    seeds: Sequence[int] | str | None = None,
     out: str | os.PathLike | None = None,
     backend: str = "local",
     address: str | None = None,
     progress: bool = True,
+    command: str | None = None,
 ) -> tuple[dict, list[Path]]:
     """Run experiment ``name``; returns its summary and the files written (none without ``out``).
 
     Args:
-        trials: trials per condition as the experiment defines it (default: the paper's size).
-        workers: worker processes (default: all cores); 1 runs in this process.
+        trials: trials per condition and seed as the experiment defines it (default: the
+            paper's size).
+        seed, seeds: one experiment seed (default 0) or several (their trials pooled); not both.
+        workers: worker processes (default: all cores, at most one per trial); 1 runs in this
+            process.
         backend: ``"local"`` (processes) or ``"ray"`` (``address`` of a cluster, or a local one).
+        command: what ran it, for the provenance (default: this Python call).
+
+    Everything is checked (name, trials, seeds, backend, ``out``) before the first trial runs.
     """
     module = experiment(name)
     n = module.DEFAULT_TRIALS if trials is None else int(trials)
     if n < 1:
         raise MpGymError(f"--trials must be at least 1, got {n}")
-    specs = module.trial_specs(n, seed)
-    workers = os.cpu_count() or 1 if workers is None else max(1, int(workers))
+    seed_values = _resolve_seeds(seed, seeds)
+    if backend not in ("local", "ray"):
+        raise MpGymError(f"unknown backend '{backend}'; valid: local, ray")
+    if out is not None:
+        check_out_dir(out, name)
+    if command is None:
+        command = (
+            f"mp_gym.experiments.runner.run_experiment({name!r}, trials={n}, "
+            f"seeds={seed_values}, workers={workers}, out={None if out is None else str(out)!r}, "
+            f"backend={backend!r})"
+        )
+    specs = [spec for s in seed_values for spec in module.trial_specs(n, s)]
+    _check_distinct(specs)
+    order = _schedule(module, specs)
+    workers = (os.cpu_count() or 1) if workers is None else max(1, int(workers))
+    workers = min(workers, len(specs))
     start = time.perf_counter()
     if backend == "ray":
-        results = _ray_map(module.run_trial, specs, address, progress, name)
-    elif backend == "local":
-        results = _pool_map(module.run_trial, specs, workers, progress, name)
+        results, seconds = _ray_map(module.run_trial, specs, order, address, progress, name)
     else:
-        raise MpGymError(f"unknown backend '{backend}'; valid: local, ray")
-    summary = module.summarize(results, seed)
-    summary["wall_time_s"] = round(time.perf_counter() - start, 2)
-    summary["workers"] = workers if backend == "local" else "ray"
+        results, seconds = _pool_map(module.run_trial, specs, order, workers, progress, name)
+    wall = time.perf_counter() - start
+    for result in results:
+        result.pop("wall_s", None)  # not deterministic: only in "timing"
+    summary = module.summarize(results, seed_values)
+    from mp_gym.provenance import provenance
+
+    summary["provenance"] = provenance(
+        seeds=seed_values,
+        workers=workers if backend == "local" else "ray",
+        wall_s=wall,
+        command=command,
+    )
+    summary["provenance"]["backend"] = backend
+    summary["timing"] = {
+        "worker_s": round(sum(seconds), 2),
+        "trial_wall_s": [round(s, 2) for s in seconds],  # in the order of "trials" / "runs"
+    }
     files: list[Path] = []
     if out is not None:
         out_dir = Path(out)

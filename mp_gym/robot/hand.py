@@ -193,6 +193,9 @@ class Hand:
         self._saturate = False
         self._ramping = False
         self._still = 0.0
+        #: how many times the hand was commanded open, preshaped or reset: a grasp read as stable
+        #: belongs to the closing since the last of these (the grasp detector's ``grasp_lost``)
+        self.openings = 0
         sensor = mujoco.mjtObj.mjOBJ_SENSOR
         self._pad_site_ids = [
             np.array(
@@ -299,6 +302,7 @@ class Hand:
         self._saturate = False
         self._ramping = False
         self._still = 0.0
+        self.openings += 1
         self.data.ctrl[self._acts] = self._t
 
     @property
@@ -346,6 +350,7 @@ class Hand:
         self._g[:] = np.clip(goal, self._lo, self._hi).tolist()
         self._r[:] = [rate] * len(self._g)
         self._closing = False
+        self.openings += 1
         self._frozen[:] = [False] * self._nfa
         self._saturate = False
         self._ramping = True

@@ -15,8 +15,9 @@ import numpy as np
 from mp_gym.errors import ParameterError
 from mp_gym.robot.arm import Arm, orientation_error
 from mp_gym.robot.hand import Hand
-from mp_gym.robot.sensors import CapabilityError, SensorNoise, Sensors
+from mp_gym.robot.sensors import NOISE_STREAMS, CapabilityError, SensorNoise, Sensors
 from mp_gym.robot.spec import CONTROL_PERIOD, RobotSpec
+from mp_gym.seeding import Seed, stream
 
 __all__ = [
     "Arm",
@@ -37,13 +38,17 @@ class Robot:
         spec: the robot's name map.
         control_period: seconds per control tick; rounded to a whole number of physics steps.
         noise: sensor noise levels.
-        rng: generator for the sensor noise (default: seeded with 0).
+        rng: the seed the robot's random streams derive from (default 0): an int, a
+            ``SeedSequence`` or a ``Generator`` (its seed sequence; it is not drawn from).
+            Each sensor draws its noise from a stream of its own (:mod:`mp_gym.seeding`).
 
     Attributes:
         spec, model, data: as given.
         capabilities: what the factories may rely on (from the spec).
         control_period: the tick actually used (a multiple of the model's timestep).
         arm, hand, sensors: the interfaces.
+        rng: the robot's own stream (``robot``), for anything random about it that is not a
+            sensor's noise (``run_asm`` spawns its fault injector's generator from it).
     """
 
     def __init__(
@@ -54,7 +59,7 @@ class Robot:
         *,
         control_period: float = CONTROL_PERIOD,
         noise: SensorNoise = SensorNoise(),  # noqa: B008 (frozen, immutable)
-        rng: np.random.Generator | None = None,
+        rng: Seed = 0,
     ) -> None:
         if not np.isfinite(control_period) or control_period <= 0.0:
             raise ParameterError(f"control period must be positive (s), got {control_period}")
@@ -65,10 +70,27 @@ class Robot:
         self._nstep = max(1, round(control_period / model.opt.timestep))
         self.control_period = self._nstep * model.opt.timestep
         self._timestep = float(model.opt.timestep)
-        self.rng = np.random.default_rng(0) if rng is None else rng
+        seed = 0 if rng is None else rng
+        self.rng = stream(seed, "robot")
         self.arm = Arm(model, data, spec)
         self.hand = Hand(model, data, spec)
-        self.sensors = Sensors(model, data, spec, noise=noise, rng=self.rng)
+        self.sensors = Sensors(model, data, spec, noise=noise, rng=seed, period=self.control_period)
+
+    def reseed(self, seed: Seed) -> None:
+        """Derive the robot's stream and every sensor's noise stream afresh from ``seed``."""
+        self.rng = stream(seed, "robot")
+        self.sensors.reseed(seed)
+
+    def streams(self) -> dict[str, np.random.Generator]:
+        """Every generator of the robot by stream name (for pickling: :meth:`set_streams`)."""
+        out = {"robot": self.rng}
+        out.update({NOISE_STREAMS[k]: g for k, g in self.sensors.streams.items()})
+        return out
+
+    def set_streams(self, streams: dict[str, np.random.Generator]) -> None:
+        """Put back generators that :meth:`streams` returned."""
+        self.rng = streams["robot"]
+        self.sensors.streams = {k: streams[name] for k, name in NOISE_STREAMS.items()}
 
     def ticks(self, seconds: float) -> int:
         """Control ticks (at least 1) that last ``seconds``: durations are declared in seconds
@@ -85,6 +107,7 @@ class Robot:
         Does not touch the physics state (call it after ``mj_resetDataKeyframe``)."""
         self.arm.reset()
         self.hand.reset()
+        self.sensors.restart()  # a new noise timeline from this instant
 
     def step(self, n_physics_steps: int | None = None) -> None:
         """One control tick: apply the arm and hand commands, then step the physics one control

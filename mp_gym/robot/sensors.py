@@ -2,7 +2,8 @@
 
 Readings come from MuJoCo sensors (``force`` / ``torque`` at the wrist site, ``touch`` per pad
 site) and, for depth, from ``mujoco.mj_multiRay`` cast from the camera (no OpenGL). Noise from a
-:class:`SensorNoise` is added with the robot's seeded generator.
+:class:`SensorNoise` is added from one seeded stream per sensor (``noise.ft``, ``noise.tactile``,
+``noise.depth``: :mod:`mp_gym.seeding`), so reading one sensor never shifts another's noise.
 """
 
 from __future__ import annotations
@@ -15,6 +16,12 @@ import numpy as np
 from mp_gym.errors import MpGymError, ParameterError, choices
 from mp_gym.robot.arm import name_id
 from mp_gym.robot.spec import RobotSpec
+from mp_gym.seeding import Seed, stream
+
+#: Control instants per block of F/T and tactile noise drawn at once (:meth:`Sensors.restart`).
+NOISE_BLOCK = 256
+#: The sensors' noise streams: key in :attr:`Sensors.streams` -> stream name.
+NOISE_STREAMS = {"ft": "noise.ft", "tactile": "noise.tactile", "depth": "noise.depth"}
 
 
 class CapabilityError(MpGymError):
@@ -55,8 +62,10 @@ class Sensors:
         model, data: the MuJoCo model and data.
         spec: the F/T sensor and site names, fingers' touch sensors, depth camera.
         noise: noise levels.
-        rng: generator for the noise.
+        rng: the seed the noise streams derive from (an int, a ``SeedSequence``, or a
+            ``Generator``, whose seed sequence is used and which is never drawn from).
         depth_range: (near, far) range (m) of the depth camera; outside it a pixel reads 0.
+        period: seconds between two noise samples (one reading per control tick).
     """
 
     def __init__(
@@ -66,14 +75,19 @@ class Sensors:
         spec: RobotSpec,
         *,
         noise: SensorNoise,
-        rng: np.random.Generator,
+        rng: Seed = 0,
         depth_range: tuple[float, float] = (0.4, 4.5),
+        period: float | None = None,
     ) -> None:
         self.model = model
         self.data = data
+        #: seconds between two noise samples (the control period; default the physics step)
+        self.period = float(period) if period else float(model.opt.timestep)
         self.spec = spec
         self.noise = noise
-        self.rng = rng
+        #: The noise generators (see :data:`NOISE_STREAMS`); they travel with a pickled env.
+        self.streams: dict[str, np.random.Generator] = {}
+        self.reseed(rng)
         sensor = mujoco.mjtObj.mjOBJ_SENSOR
         self._tcp = name_id(model, mujoco.mjtObj.mjOBJ_SITE, spec.tcp_site)
         self._has_ft = spec.force_sensor is not None and spec.torque_sensor is not None
@@ -104,6 +118,7 @@ class Sensors:
             ids = [name_id(model, sensor, s) for s in f.touch_sensors]
             self._touch_adr.append(np.array([model.sensor_adr[i] for i in ids], dtype=np.intp))
             self._touch_site.append(np.array([model.sensor_objid[i] for i in ids], dtype=np.intp))
+        self._n_touch = sum(len(adr) for adr in self._touch_adr)
         self._cam = -1
         if spec.depth_camera is not None:
             self._cam = name_id(model, mujoco.mjtObj.mjOBJ_CAMERA, spec.depth_camera)
@@ -124,6 +139,49 @@ class Sensors:
             self._dist = np.zeros(h * w)
             self._cam_body = int(model.cam_bodyid[self._cam])
         self.depth_range = (float(depth_range[0]), float(depth_range[1]))
+
+    def reseed(self, seed: Seed) -> None:
+        """Derive every noise stream afresh from ``seed`` (:func:`mp_gym.seeding.stream`)."""
+        self.streams = {key: stream(seed, name) for key, name in NOISE_STREAMS.items()}
+        self.restart()
+
+    def restart(self) -> None:
+        """Begin a new noise timeline at the present instant (a reset: the clock went back).
+
+        Noise is a function of the control instant, not of how often a sensor is read: the F/T
+        and tactile samples of instant k come from blocks of :data:`NOISE_BLOCK` instants drawn
+        in order from their streams, the depth image's from a counter-based generator keyed by
+        the instant. Reading a sensor twice in an instant, or at instants the run itself does
+        not read, changes nothing a run reads. :attr:`samples` is that timeline's state (it
+        travels with a pickled env).
+        """
+        depth_key = int(self.streams["depth"].integers(2**63)) if "depth" in self.streams else 0
+        self.samples = {"origin": self._instant(), "depth_key": depth_key}
+
+    def _instant(self) -> int:
+        return int(self.data.time / self.period + 0.5)
+
+    def _noise(self, key: str, std: float, size: int) -> np.ndarray:
+        """Sensor ``key``'s noise at this instant: ``size`` values of deviation ``std``."""
+        k = self._instant() - self.samples["origin"]
+        if key == "depth":
+            counter = [k & (2**64 - 1), 0, 0, 0]
+            philox = np.random.Philox(key=self.samples["depth_key"], counter=counter)
+            return np.random.Generator(philox).normal(0.0, std, size)
+        index, row = divmod(k, NOISE_BLOCK)
+        block = self.samples.get(key)
+        if block is not None and block[0] == index:
+            return block[1][row]
+        if k < 0 or (block is not None and block[0] > index):
+            # the clock went back without a restart (a state set by hand): a new timeline
+            self.restart()
+            return self._noise(key, std, size)
+        # every block up to this instant's, in order: what is drawn never depends on the reads
+        first = 0 if block is None else block[0] + 1
+        for i in range(first, index + 1):
+            block = (i, self.streams[key].normal(0.0, std, (NOISE_BLOCK, size)))
+        self.samples[key] = block
+        return block[1][row]
 
     # -- wrist F/T --------------------------------------------------------------------------------
 
@@ -169,7 +227,7 @@ class Sensors:
             out[:3] = force
             out[3:] = torque
         if self._ft_noisy:
-            out += self._ft_std * self.rng.standard_normal(6)
+            out += self._ft_std * self._noise("ft", 1.0, 6)
         return out
 
     # -- tactile ----------------------------------------------------------------------------------
@@ -178,11 +236,15 @@ class Sensors:
         """Each finger's touch readings (N), one per pad site in the spec's order, with noise."""
         sd = self.data.sensordata
         out = {}
+        std = self.noise.tactile_std
+        noise = self._noise("tactile", std, self._n_touch) if std > 0.0 else None
+        start = 0
         for f, adr in zip(self.spec.fingers, self._touch_adr, strict=True):
             r = sd[adr].copy()
-            if self.noise.tactile_std > 0.0:
-                r += self.rng.normal(0.0, self.noise.tactile_std, r.size)
+            if noise is not None:
+                r += noise[start : start + r.size]
                 np.maximum(r, 0.0, out=r)
+            start += r.size
             out[f.name] = r
         return out
 
@@ -237,7 +299,7 @@ class Sensors:
         near, far = self.depth_range
         valid = (dist >= 0.0) & (depth >= near) & (depth <= far)
         if self.noise.depth_std > 0.0:
-            depth += self.rng.normal(0.0, self.noise.depth_std, depth.size)
+            depth += self._noise("depth", self.noise.depth_std, depth.size)
         depth[~valid] = 0.0
         return depth, pos, dirs
 

@@ -70,9 +70,10 @@
                   <site name="wrist" pos="0 0 0" size="0.01"/>
                   <geom class="collision" type="box" size="0.03 0.045 0.035" pos="0 0 0.035"/>
                   <geom class="visual" type="box" size="0.03 0.045 0.035" pos="0 0 0.035" rgba="0.25 0.35 0.6 1"/>
-                  <!-- tcp: centre of the pads, z along the approach (out of the palm); turned 180 deg about z so
-                       that it points down with x along world +x at arm_joint6 = 0; jaws move along its y -->
-                  <site name="tcp" pos="0 0 0.14" quat="0 0 0 1" size="0.006"/>
+                  <!-- tcp: centre of the pads, z along the approach (out of the palm), x along the jaws'
+                       closing axis (CONVENTIONS.md: one hand frame for every robot); turned 90 deg about z,
+                       so that at arm_joint6 = pi/2 (home) it points down with x along world +x -->
+                  <site name="tcp" pos="0 0 0.14" quat="0.7071068 0 0 0.7071068" size="0.006"/>
                   <body name="hand_jaw_left_link" pos="0 0.002 0.07" gravcomp="1">
                     <inertial pos="0 0.008 0.045" mass="0.12" diaginertia="3e-5 3e-5 1e-5"/>
                     <joint name="hand_jaw_left" type="slide" axis="0 1 0" range="0 0.042" armature="0.01" damping="2"
@@ -165,6 +166,6 @@
 
   <keyframe>
     <!-- TCP at (0, 0, 0.30), pointing down, x along world +x, jaws open (88 mm) -->
-    <key name="home" qpos="0 0.0881 1.9442 0 1.1094 0 0.042 0.042" ctrl="0 0.0881 1.9442 0 1.1094 0 0.042"/>
+    <key name="home" qpos="0 0.0881 1.9442 0 1.1094 1.5707963 0.042 0.042" ctrl="0 0.0881 1.9442 0 1.1094 1.5707963 0.042"/>
   </keyframe>
 </mujoco>
