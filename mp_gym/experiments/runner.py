@@ -230,6 +230,12 @@ def run_experiment(
     order = _schedule(module, specs)
     workers = (os.cpu_count() or 1) if workers is None else max(1, int(workers))
     workers = min(workers, len(specs))
+    from mp_gym.provenance import provenance
+
+    # the commit and the tree as the trials start: a commit made while they run is not theirs
+    origin = provenance(
+        seeds=seed_values, workers=workers if backend == "local" else "ray", command=command
+    )
     start = time.perf_counter()
     if backend == "ray":
         results, seconds = _ray_map(module.run_trial, specs, order, address, progress, name)
@@ -239,15 +245,7 @@ def run_experiment(
     for result in results:
         result.pop("wall_s", None)  # not deterministic: only in "timing"
     summary = module.summarize(results, seed_values)
-    from mp_gym.provenance import provenance
-
-    summary["provenance"] = provenance(
-        seeds=seed_values,
-        workers=workers if backend == "local" else "ray",
-        wall_s=wall,
-        command=command,
-    )
-    summary["provenance"]["backend"] = backend
+    summary["provenance"] = {**origin, "wall_s": round(wall, 2), "backend": backend}
     summary["timing"] = {
         "worker_s": round(sum(seconds), 2),
         "trial_wall_s": [round(s, 2) for s in seconds],  # in the order of "trials" / "runs"
