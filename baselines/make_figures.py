@@ -80,10 +80,10 @@ def offset_grasp(out: Path, video: Path) -> list[Path]:
     from mp_gym.asm import load_asm
     from mp_gym.execution import Trace, run_fsm
     from mp_gym.recording import Recorder, plot_recording
-    from mp_gym.robot.world import ObjectPlacement
-    from mp_gym.rollout import make_session
+    from mp_gym.session import make_session
     from mp_gym.translation import translate
     from mp_gym.video import VideoRecorder
+    from mp_gym.world import ObjectPlacement
 
     asm = load_asm(GRASP_ASM)
     believed = asm.item("can").position

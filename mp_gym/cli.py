@@ -49,6 +49,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
 
 def _cmd_list(args: argparse.Namespace) -> int:
     from mp_gym import embodiments
+    from mp_gym.envs.registration import ENV_IDS
     from mp_gym.paths import library_asms
     from mp_gym.vocabulary import PRIMITIVES, Event, Movement, Preshape
 
@@ -61,9 +62,7 @@ def _cmd_list(args: argparse.Namespace) -> int:
     print("movements:   " + ", ".join(m.value for m in Movement))
     print("preshapes:   " + ", ".join(p.value for p in Preshape))
     print("embodiments: " + ", ".join(embodiments.names()))
-    env_ids = embodiments.env_ids()
-    if env_ids:
-        print("environments: " + ", ".join(env_ids))
+    print("environments: " + ", ".join(ENV_IDS))
     print("library ASMs:")
     for path in library_asms():
         print(f"  {path.name}")

@@ -12,7 +12,6 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -27,91 +26,12 @@ from mp_gym.errors import (
     choices,
 )
 from mp_gym.execution import Budget, Trace, run_fsm
-from mp_gym.robot.spec import CONTROL_PERIOD
-from mp_gym.seeding import jitter_pose, perturbation, seed_sequence, stream
 from mp_gym.translation import translate
-
-
-@dataclass
-class Session:
-    """A robot in a compiled world, ready to run FSMs: what ``run_asm`` and the envs share."""
-
-    embodiment: str
-    model: object
-    data: object
-    info: object
-    robot: object
-    plant: object
-    factory_options: dict
-
-    def factory(self):
-        from mp_gym import embodiments
-
-        return embodiments.module(self.embodiment).Factory(self.robot, **self.factory_options)
-
-
-def make_session(
-    embodiment: str,
-    *,
-    objects=(),
-    primitives=(),
-    box: bool = False,
-    tray: bool = False,
-    seed: int | None = 0,
-    control_period: float = CONTROL_PERIOD,
-    noise=None,
-    factory_options: Mapping | None = None,
-) -> Session:
-    """Compile a world with the robot at its home keyframe and wrap it for execution.
-
-    ``seed`` seeds the robot's streams (sensor noise: :mod:`mp_gym.seeding`); with
-    ``MPGYM_PERTURB=N`` set, the free objects are jittered (:func:`perturb_objects`) and the
-    noise streams are those of the seed mixed with N.
-    """
-    import mujoco
-
-    from mp_gym import embodiments
-    from mp_gym.paths import asset_path
-    from mp_gym.robot.plant import RobotPlant
-    from mp_gym.robot.robot import Robot, SensorNoise
-    from mp_gym.robot.world import build_world
-
-    spec = embodiments.module(embodiment).SPEC
-    model, info = build_world(
-        asset_path(spec.scene_xml), objects, box=box, tray=tray, primitives=primitives
-    )
-    data = mujoco.MjData(model)
-    key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, spec.home_key)
-    mujoco.mj_resetDataKeyframe(model, data, key)
-    seq = seed_sequence(seed)
-    n = perturbation()
-    if n is not None:
-        perturb_objects(data, info, stream(seq, "perturb.pose", perturb=n))
-    mujoco.mj_forward(model, data)
-    robot = Robot(
-        model,
-        data,
-        spec,
-        control_period=control_period,
-        noise=noise if noise is not None else SensorNoise(),
-        rng=seq,
-    )
-    plant = RobotPlant(robot)
-    return Session(embodiment, model, data, info, robot, plant, dict(factory_options or {}))
-
-
-def perturb_objects(data, info, rng: np.random.Generator) -> None:
-    """The ``MPGYM_PERTURB`` jitter (:func:`mp_gym.seeding.jitter_pose`) of every free object of
-    world ``info`` in ``data``, drawn from ``rng`` (a run's ``perturb.pose`` stream). Call it
-    after the reset pose is written and before ``mj_forward``."""
-    for name in info.objects:
-        pos, quat = info.object_pose(data, name)
-        info.set_object_pose(data, name, *jitter_pose(pos, quat, rng))
 
 
 def world_of(asm: ASM, rng: np.random.Generator | None, pose_noise: float):
     """Objects and obstacles of the ASM's environment for :func:`make_session`."""
-    from mp_gym.robot.world import ObjectPlacement, PrimitiveObject, available_objects
+    from mp_gym.world import ObjectPlacement, PrimitiveObject, available_objects
 
     library = set(available_objects())
     objects, primitives = [], []
@@ -175,6 +95,7 @@ def run_asm(
     :mod:`mp_gym.faults` to inject, drawn from the run's seeded generator.
     """
     from mp_gym import embodiments
+    from mp_gym.session import make_session  # MuJoCo is imported when a run starts, not before
 
     name = Path(source).stem if not isinstance(source, ASM) else source.name
     try:
@@ -254,4 +175,4 @@ def _chain(*callbacks):
     return both
 
 
-__all__ = ["Session", "TranslationError", "make_session", "perturb_objects", "run_asm", "world_of"]
+__all__ = ["TranslationError", "run_asm", "world_of"]

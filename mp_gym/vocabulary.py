@@ -76,6 +76,11 @@ PRESHAPE_ALIASES = MappingProxyType(
     }
 )
 
+#: Primitive shapes an ASM's ``<environment>`` and a world may hold -> how many ``size`` values
+#: each takes (box: half x, y, z; cylinder: radius, half height; sphere: radius).
+SHAPE_SIZES = MappingProxyType({"box": 3, "cylinder": 2, "sphere": 1})
+SHAPES = tuple(SHAPE_SIZES)
+
 #: Terminal state types of an ASM, reported to the level above (Sec. 3.1).
 TERMINAL_TYPES = ("success", "failure")
 #: Every valid value of a state's ``type``.

@@ -94,8 +94,8 @@ def test_vision_prefers_a_segment_the_open_hand_fits():
     """A long object lying along a wall, too close to it for the open fingers on its near side,
     is left for later while another object can be grasped clear of the walls; alone, it is still
     tried."""
-    from mp_gym.robot.world import Region
     from mp_gym.strategies import HAND_HALF_SPAN, Vision, clear_of_walls
+    from mp_gym.world import Region
 
     box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
     by_wall = _slab((0.105, -0.09), (0.009, 0.06), 0.03)  # 18 mm x 12 cm, 16 mm from the wall
@@ -302,8 +302,8 @@ class _ProbeArm:
     def __init__(self, contact: float) -> None:
         from types import SimpleNamespace
 
-        from mp_gym.robot.world import Region
         from mp_gym.strategies import FINGER_REACH
+        from mp_gym.world import Region
 
         box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
         sensors = SimpleNamespace(tactile=dict)
@@ -353,7 +353,7 @@ def test_segments_split_objects_whose_sides_slope_into_each_other():
     growing accepts (3 mm per 1 cm cell), which merged them into one segment: the watershed
     floods from the top and keeps the two hills apart at their valley (6.5 mm below the lower
     top); a flat top with depth noise stays one segment."""
-    from mp_gym.robot.world import Region
+    from mp_gym.world import Region
 
     box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
     valley = -0.0617  # where the two slopes meet
@@ -374,8 +374,8 @@ def test_slide_off_walls_plans_a_press_the_hook_fits():
     """A slab lying flat against a wall is slid off it: pressed where the hook's footprint keeps
     clear of the wall's rim and still lies on the slab, moved so far that its grasp fits; a
     slab clear of the walls is not slid, nor is a marker too close to press."""
-    from mp_gym.robot.world import Region
     from mp_gym.strategies import HAND_HALF_WIDTH, WALL_CLEARANCE, clear_of_walls, slide_off_walls
+    from mp_gym.world import Region
 
     box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
     (speaker,) = box_segments(_slab((0.04, -0.162), (0.07, 0.027), 0.045), box)
@@ -430,8 +430,8 @@ def test_vision_prefers_a_segment_whose_fingers_land_on_the_bottom():
     """A slab whose open fingers would land on a taller neighbour's top is left for later
     while others have free space beside them down to the bottom: the height map of the cloud
     tells where the fingers would land."""
-    from mp_gym.robot.world import Region
     from mp_gym.strategies import HeightMap, Vision
+    from mp_gym.world import Region
 
     box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
     floor = _slab((0.0, -0.09), (0.13, 0.10), 0.01)
@@ -455,8 +455,8 @@ def test_blind_exploration_slides_a_touched_object_off_the_wall():
     """An object touched so near a wall that the grasp, kept inside the walls, would land 2 cm
     or more off the contact is slid off the wall by as much (twice at most per raster spot);
     a tall one, or one the grasp reaches, is grasped where it is."""
-    from mp_gym.robot.world import Region
     from mp_gym.strategies import HAND_HALF_WIDTH, SLIDE_STOP, WALL_CLEARANCE, BlindExploration
+    from mp_gym.world import Region
 
     box = Region("box", (-0.13, -0.19, 0.01), (0.13, 0.01, 0.08))
     blind = BlindExploration(np.random.default_rng(0))

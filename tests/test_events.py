@@ -10,7 +10,8 @@ import pytest
 from mp_gym import load_asm
 from mp_gym.cli import main
 from mp_gym.paths import asm_dir
-from mp_gym.rollout import make_session, run_asm
+from mp_gym.rollout import run_asm
+from mp_gym.session import make_session
 from mp_gym.vocabulary import Event
 
 ROBOTS = ("tombatossals", "melfa")

@@ -31,7 +31,8 @@ from mp_gym.faults import (
     WeakActuator,
 )
 from mp_gym.paths import asm_dir
-from mp_gym.rollout import make_session, run_asm
+from mp_gym.rollout import run_asm
+from mp_gym.session import make_session
 from mp_gym.translation import hardware_failure_condition, success_condition, translate
 from mp_gym.vocabulary import Event, Movement
 
@@ -190,7 +191,7 @@ def test_full_contact_and_constraint_buffers_are_hardware_failures(monkeypatch):
     """A copy of the world compiled with a tiny arena (``<size memory>``): contacts and
     constraints no longer fit. Each run ends with hardware_failure naming CONTACTFULL /
     CNSTRFULL, or MuJoCo's own error when its stack overflows mid-step; never an exception."""
-    from mp_gym.robot.world import ObjectPlacement
+    from mp_gym.world import ObjectPlacement
 
     objects = [
         ObjectPlacement(kind, xy)

@@ -12,7 +12,7 @@ import pytest
 from mp_gym.embodiments.melfa import SPEC
 from mp_gym.paths import asset_path
 from mp_gym.robot.robot import Robot, orientation_error
-from mp_gym.robot.world import ObjectPlacement, PrimitiveObject, build_world
+from mp_gym.world import ObjectPlacement, PrimitiveObject, build_world
 
 SCENE = asset_path("melfa/scene.xml")
 TOUCH = [f"touch_{side}_{i}" for side in ("left", "right") for i in range(9)]

@@ -9,9 +9,10 @@ import pytest
 from mp_gym.asm import load_asm
 from mp_gym.execution import run_fsm
 from mp_gym.paths import asm_dir
-from mp_gym.robot.world import ObjectPlacement
-from mp_gym.rollout import make_session, world_of
+from mp_gym.rollout import world_of
+from mp_gym.session import make_session
 from mp_gym.translation import translate
+from mp_gym.world import ObjectPlacement
 
 SEEDS = (0, 1, 2)
 

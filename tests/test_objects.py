@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mp_gym.robot.world import ObjectPlacement, available_objects, build_world, objects_dir
+from mp_gym.world import ObjectPlacement, available_objects, build_world, objects_dir
 
 # kind -> mass (kg), as in envs/assets/objects/README.md
 MASSES = {

@@ -16,7 +16,8 @@ from mp_gym.cli import main
 from mp_gym.execution import run_fsm
 from mp_gym.recording import Recorder, Recording, plot_recording
 from mp_gym.robot.spec import CONTROL_PERIOD
-from mp_gym.rollout import make_session, run_asm
+from mp_gym.rollout import run_asm
+from mp_gym.session import make_session
 from mp_gym.translation import translate
 
 #: A top grasp of a can that the plan believes at (0.05, 0.0); the real one stands 3 cm off.
@@ -56,7 +57,7 @@ SHORT = """<statemachine name="short_move">
 @pytest.fixture(scope="module")
 def offset_grasp():
     """(recording, object position in the world) of the robust grasp with the 3 cm error."""
-    from mp_gym.robot.world import ObjectPlacement
+    from mp_gym.world import ObjectPlacement
 
     asm = load_asm(GRASP)
     session = make_session("tombatossals", objects=[ObjectPlacement("can", (0.08, 0.0))])

@@ -264,8 +264,8 @@ def test_perturb_moves_the_objects_by_a_tenth_of_a_millimetre_and_changes_the_no
 
 
 def test_perturb_jitters_the_world_of_a_session(monkeypatch):
-    from mp_gym.robot.world import ObjectPlacement
-    from mp_gym.rollout import make_session
+    from mp_gym.session import make_session
+    from mp_gym.world import ObjectPlacement
 
     def pose(n):
         if n is None:

@@ -8,7 +8,7 @@ import pytest
 
 from mp_gym.errors import MpGymError, ParameterError, UnknownNameError
 from mp_gym.paths import asset_path
-from mp_gym.robot.world import (
+from mp_gym.world import (
     ObjectPlacement,
     PrimitiveObject,
     build_world,

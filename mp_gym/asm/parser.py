@@ -32,6 +32,8 @@ from mp_gym.errors import ASMError, ParameterError, choices
 from mp_gym.vocabulary import (
     PRESHAPE_ALIASES,
     PRIMITIVES,
+    SHAPE_SIZES,
+    SHAPES,
     STATE_TYPES,
     Event,
     Kind,
@@ -59,7 +61,6 @@ MAX_NAMESPACES = 64
 #: translator's sums of positions and offsets stay finite (run-time bindings have the same bound).
 MAX_MAGNITUDE = 1e3
 
-SHAPES = {"box": 3, "cylinder": 2, "sphere": 1}  # shape -> number of size values
 PARAMETER_TYPES = ("position",)
 
 _DECLARATION = re.compile(r"<!(DOCTYPE|ENTITY|ELEMENT|ATTLIST)", re.IGNORECASE)
@@ -333,10 +334,10 @@ class _Reader:
             if any(i.name == attrs["name"] for i in items):
                 self.fail(child, f"duplicate environment name '{attrs['name']}'")
             shape = attrs["shape"]
-            if shape not in SHAPES:
-                self.fail(child, choices(shape, list(SHAPES), "shape"))
+            if shape not in SHAPE_SIZES:
+                self.fail(child, choices(shape, SHAPES, "shape"))
                 continue
-            size = self.numbers(child, attrs["size"], SHAPES[shape], f"size of a {shape}")
+            size = self.numbers(child, attrs["size"], SHAPE_SIZES[shape], f"size of a {shape}")
             if size is not None and min(size) <= 0:
                 self.fail(child, f"size values must be positive, got '{attrs['size']}'")
                 size = None

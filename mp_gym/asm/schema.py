@@ -16,6 +16,7 @@ from mp_gym.errors import ASMError
 from mp_gym.vocabulary import (
     PRESHAPE_ALIASES,
     PRIMITIVES,
+    SHAPES,
     STATE_TYPES,
     Event,
     Kind,
@@ -60,7 +61,7 @@ def generate_xsd() -> str:
 <xs:schema xmlns:xs="http://www.w3.org/2001/XMLSchema">
 {_enum("StateType", STATE_TYPES)}{_enum("MovementType", [m.value for m in Movement])}\
 {_enum("PreshapeType", [p.value for p in Preshape] + list(PRESHAPE_ALIASES))}\
-{_enum("ShapeType", ["box", "cylinder", "sphere"])}{_enum("ParameterType", ["position"])}\
+{_enum("ShapeType", list(SHAPES))}{_enum("ParameterType", ["position"])}\
   <xs:simpleType name="Numbers">
     <xs:list itemType="xs:double"/>
   </xs:simpleType>

@@ -36,12 +36,3 @@ def check_translatable(asm, name: str, bindings=None) -> None:
     from mp_gym.translation import translate
 
     translate(asm, factory(name), bindings)
-
-
-def env_ids() -> tuple[str, ...]:
-    """Registered Gymnasium environment IDs (empty until the envs exist)."""
-    try:
-        from mp_gym.envs.registration import ENV_IDS
-    except ImportError:
-        return ()
-    return ENV_IDS

@@ -49,6 +49,8 @@ class BaseFactory:
     #: primitive -> capability the robot must have for it (checked at translation).
     requires: Mapping[Primitive, str] = MappingProxyType({})
     capabilities: frozenset[str] = frozenset()
+    #: keyword options the factory takes (``factory_options`` of a session, env kwargs).
+    OPTIONS: tuple[str, ...] = ()
 
     def __init__(self, robot=None) -> None:
         self.robot = robot

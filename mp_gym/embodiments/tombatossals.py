@@ -95,6 +95,8 @@ class Factory(BaseFactory):
     sides = (("thumb",), ("f1", "f2"))
     requires = MappingProxyType({Primitive.SLIDE: "wrist_ft", Primitive.PLACE: "wrist_ft"})
 
+    OPTIONS = ("grasp_controller",)
+
     def __init__(self, robot=None, *, grasp_controller: str = "robust") -> None:
         super().__init__(robot)
         if grasp_controller not in ("robust", "naive"):

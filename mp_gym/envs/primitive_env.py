@@ -21,15 +21,18 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 from gymnasium import spaces
 
+from mp_gym import embodiments
 from mp_gym.asm.model import ASM, State, Transition
 from mp_gym.envs.spaces import action_state, decode_action, primitive_action_space
 from mp_gym.errors import MpGymError, UnknownNameError, choices
 from mp_gym.execution import Budget, run_fsm
 from mp_gym.robot.spec import CONTROL_PERIOD
 from mp_gym.seeding import perturbation, seed_sequence, stream
+from mp_gym.session import make_session
 from mp_gym.translation import translate
 from mp_gym.vocabulary import Event, Primitive
 
@@ -77,9 +80,6 @@ class PrimitiveEnv(gym.Env):
         width: int = 480,
         height: int = 360,
     ) -> None:
-        from mp_gym import embodiments
-        from mp_gym.rollout import make_session
-
         if observation_mode not in OBSERVATION_MODES:
             raise UnknownNameError(choices(observation_mode, OBSERVATION_MODES, "observation mode"))
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -98,7 +98,9 @@ class PrimitiveEnv(gym.Env):
         )
         self.embodiment = embodiment
         module = embodiments.module(embodiment)
-        options = {"grasp_controller": grasp_controller} if embodiment == "tombatossals" else {}
+        # a factory takes the options it declares (Tombatossals: its two grasp controllers)
+        takes = module.Factory.OPTIONS
+        options = {"grasp_controller": grasp_controller} if "grasp_controller" in takes else {}
         self.observation_mode = observation_mode
         self.render_mode = render_mode
         self.primitive_cost = float(primitive_cost)
@@ -112,7 +114,6 @@ class PrimitiveEnv(gym.Env):
         self.world = self.session.info
         self.factory = self.session.factory()
         self._supported = self.factory.supported()
-        self._home = module.SPEC.home_key
         self._initial_state = None  # the home keyframe, captured after the first reset
         self.action_space = primitive_action_space()
         self.observation_space = self._observation_space()
@@ -125,7 +126,7 @@ class PrimitiveEnv(gym.Env):
     # -- task hooks --------------------------------------------------------------------------------
 
     def _world(self) -> dict:
-        """Keyword arguments of :func:`mp_gym.rollout.make_session`: objects, box, tray."""
+        """Keyword arguments of :func:`mp_gym.session.make_session`: objects, box, tray."""
         return {}
 
     def _sample_task(self) -> None:
@@ -228,17 +229,9 @@ class PrimitiveEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        import mujoco
-
-        from mp_gym.rollout import perturb_objects
-
-        key = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, self._home)
-        mujoco.mj_resetDataKeyframe(self.model, self.data, key)
         self._reseed(seed)
-        self._sample_task()
-        if self._perturb is not None:
-            perturb_objects(self.data, self.world, self._streams["perturb.pose"])
-        mujoco.mj_forward(self.model, self.data)
+        jitter = self._streams["perturb.pose"] if self._perturb is not None else None
+        self.session.home(arrange=self._sample_task, perturb_rng=jitter)
         self.robot.reset()
         self.plant.reset()
         self.factory.detector.reset()
@@ -309,7 +302,7 @@ class PrimitiveEnv(gym.Env):
             self._renderer.update_scene(self.data)
             return self._renderer.render().copy()
         if self.render_mode == "human":
-            import mujoco.viewer
+            import mujoco.viewer  # a window toolkit, only when one is asked for
 
             if self._viewer is None:
                 self._viewer = mujoco.viewer.launch_passive(self.model, self.data)
@@ -327,8 +320,6 @@ class PrimitiveEnv(gym.Env):
     # -- pickling: rebuild from the constructor's arguments, then restore the physics state --------
 
     def __getstate__(self):
-        import mujoco
-
         size = mujoco.mj_stateSize(self.model, mujoco.mjtState.mjSTATE_INTEGRATION)
         state = np.empty(size)
         mujoco.mj_getState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
@@ -346,8 +337,6 @@ class PrimitiveEnv(gym.Env):
         }
 
     def __setstate__(self, saved):
-        import mujoco
-
         self.__init__(**saved["kwargs"])
         mujoco.mj_setState(
             self.model, self.data, saved["physics"], mujoco.mjtState.mjSTATE_INTEGRATION

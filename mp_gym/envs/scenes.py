@@ -4,13 +4,11 @@ The ASM's environment stays what the plan believes; the scene is what is there."
 
 from __future__ import annotations
 
+from mp_gym.envs.registration import TASKS
 from mp_gym.errors import UnknownNameError, choices
 
-SCENES = {
-    "box_empty": "mp_gym.envs.tasks:BoxEmptyEnv",
-    "grasp_robustness": "mp_gym.envs.tasks:GraspRobustnessEnv",
-    "push_pick": "mp_gym.envs.tasks:PushPickEnv",
-}
+#: scene name -> the task env's entry point (``module:Class``)
+SCENES = {task.scene: task.entry_point for task in TASKS.values()}
 
 
 def scene_session(scene: str, embodiment: str, *, seed: int | None = 0, factory_options=None):

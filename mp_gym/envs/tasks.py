@@ -87,7 +87,7 @@ class BoxEmptyEnv(PrimitiveEnv):
         super().__init__(embodiment, **kwargs)
 
     def _world(self) -> dict:
-        from mp_gym.robot.world import ObjectPlacement
+        from mp_gym.world import ObjectPlacement
 
         placements = [
             ObjectPlacement(kind, (0.3 + 0.1 * i, 0.3)) for i, kind in enumerate(self.object_kinds)
@@ -95,7 +95,7 @@ class BoxEmptyEnv(PrimitiveEnv):
         return {"objects": placements, "box": True, "tray": True}
 
     def _sample_task(self) -> None:
-        from mp_gym.robot.world import place_objects_in_box
+        from mp_gym.world import place_objects_in_box
 
         self._delivered = set()
         place_objects_in_box(
@@ -209,7 +209,7 @@ class GraspRobustnessEnv(PrimitiveEnv):
         super().__init__(embodiment, **kwargs)
 
     def _world(self) -> dict:
-        from mp_gym.robot.world import ObjectPlacement
+        from mp_gym.world import ObjectPlacement
 
         return {"objects": [ObjectPlacement(self.object_kind, (0.0, 0.0))]}
 
@@ -295,7 +295,7 @@ class PushPickEnv(PrimitiveEnv):
         super().__init__(embodiment, **kwargs)
 
     def _world(self) -> dict:
-        from mp_gym.robot.world import ObjectPlacement
+        from mp_gym.world import ObjectPlacement
 
         return {
             "objects": [
