@@ -47,7 +47,7 @@ from pathlib import Path
 from lxml import etree
 
 from mp_gym import embodiments
-from mp_gym.asm import load_asm
+from mp_gym.asm import load_asm, write_asm
 from mp_gym.errors import ASMError, MpGymError
 from mp_gym.translation import translate
 from mp_gym.vocabulary import (
@@ -94,14 +94,14 @@ def check(data: bytes | str) -> str:
         if not exc.problems or exc.problems[0] is not exc:
             raise Finding("ASMError.problems must list the error first") from None
         return "rejected"
-    text = asm.to_xml()
+    text = write_asm(asm)
     try:
         again = load_asm(text)
     except ASMError as exc:
         raise Finding(f"accepted ASM writes XML that does not read back: {exc}\n{text}") from None
     if again != asm:
         raise Finding(f"round trip changed the ASM:\n{asm}\n!=\n{again}")
-    if again.to_xml() != text:
+    if write_asm(again) != text:
         raise Finding("round trip is not stable: writing twice gives different text")
     bound = {p.name: (0.01, -0.02, 0.1) for p in asm.parameters}
     for factory in FACTORIES.values():

@@ -5,7 +5,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mp_gym import ASMError, load_asm
-from mp_gym.asm import ASM, EnvItem, ParameterDecl, Position, State, Transition
+from mp_gym.asm import ASM, EnvItem, ParameterDecl, Position, State, Transition, write_asm
 from mp_gym.paths import library_asms
 from mp_gym.vocabulary import Event, Movement, Preshape
 
@@ -26,7 +26,7 @@ def test_library_asms_are_valid_and_round_trip():
     kinds = set()
     for path in paths:
         asm = load_asm(path)
-        assert load_asm(asm.to_xml()) == asm
+        assert load_asm(write_asm(asm)) == asm
         kinds |= {s.type for s in asm.states}
     assert {"slide", "place", "release"} <= kinds
 
@@ -340,10 +340,10 @@ def machines(draw):
 @settings(max_examples=150, deadline=None, derandomize=True)
 @given(machines())
 def test_write_then_parse_gives_an_equal_asm(asm):
-    text = asm.to_xml()
+    text = write_asm(asm)
     again = load_asm(text)
     assert again == asm
-    assert again.to_xml() == text
+    assert write_asm(again) == text
 
 
 def test_committed_xsd_is_generated_from_the_vocabulary():

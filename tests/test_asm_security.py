@@ -6,7 +6,7 @@ import pytest
 from safety import no_hang
 
 from mp_gym import ASMError, load_asm
-from mp_gym.asm.parser import MAX_BYTES
+from mp_gym.asm.safe_xml import MAX_BYTES
 
 VALID_BODY = (
     '<state name="a" type="grasp"/><state name="ok" type="success"/>'

@@ -22,7 +22,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from mp_gym import ASMError, MpGymError, load_asm
-from mp_gym.asm import ASM, EnvItem, ParameterDecl, Position, State, Transition
+from mp_gym.asm import ASM, EnvItem, ParameterDecl, Position, State, Transition, write_asm
 from mp_gym.translation import translate
 from mp_gym.vocabulary import Event, Movement, Preshape
 
@@ -251,7 +251,7 @@ def test_regression_huge_coordinates_are_refused_before_translation_makes_inf():
 def test_regression_a_normalised_approach_reads_back_bit_for_bit():
     document = MINIMAL.format("0 0 0.2", "0 0 0.1", "10", "5", "0.2 1.0 -0.000935")
     asm = load_asm(document)
-    assert load_asm(asm.to_xml()) == asm
+    assert load_asm(write_asm(asm)) == asm
     assert check(document.encode()) == "accepted"
 
 

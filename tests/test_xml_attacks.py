@@ -26,7 +26,7 @@ import pytest
 from safety import no_hang
 
 from mp_gym import ASMError, load_asm
-from mp_gym.asm.parser import MAX_ATTRIBUTES, MAX_BYTES, MAX_DEPTH
+from mp_gym.asm.safe_xml import MAX_ATTRIBUTES, MAX_BYTES, MAX_DEPTH
 
 SECRET = "TOPSECRET-7f3a"
 BODY = (

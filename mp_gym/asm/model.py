@@ -1,7 +1,7 @@
 """The abstract state machine (ASM) as immutable values (Sec. 3.1 of the paper).
 
 Source line numbers are kept for error messages but never take part in equality, so
-``load_asm(asm.to_xml()) == asm``.
+``load_asm(write_asm(asm)) == asm`` (:mod:`mp_gym.asm.writer`).
 """
 
 from __future__ import annotations
@@ -133,9 +133,3 @@ class ASM:
     @property
     def obstacles(self) -> tuple[EnvItem, ...]:
         return tuple(i for i in self.environment if i.role == "obstacle")
-
-    def to_xml(self) -> str:
-        """This ASM as XML text that :func:`mp_gym.load_asm` reads back to an equal ASM."""
-        from mp_gym.asm.writer import write_asm
-
-        return write_asm(self)

@@ -1,13 +1,7 @@
-"""Read an ASM from a file or from text, safely, with every problem located.
+"""Read an ASM from a file or from text, with every problem located.
 
-Files may come from strangers (the paper's RoboEarth outlook). Before lxml sees a byte, the input
-is size-limited, compressed input is refused and so is any DTD or entity declaration, a declared
-encoding other than UTF-8 (UTF-7 could hide a DTD from that check) and more than
-``MAX_NAMESPACES`` namespace declarations; lxml then reads the same UTF-8 text with entity
-resolution, network access and DTD loading off. XInclude is never processed and
-``xsi:schemaLocation`` is never followed (unknown attributes are errors anyway). Every rejection
-carries a line (line 1 for problems of the input as a whole); numbers are finite and within
-``MAX_MAGNITUDE``.
+The bytes pass :mod:`mp_gym.asm.safe_xml` first (size, compression, DTDs, entities, encodings,
+namespaces, depth); numbers are finite and within ``MAX_MAGNITUDE``.
 
 Checks run in three passes, each reporting every problem it finds in document order:
 1. structure and values (this module), with messages that name the valid choices;
@@ -20,14 +14,15 @@ from __future__ import annotations
 
 import math
 import os
-import re
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 from lxml import etree
 
+from mp_gym.asm.graph import graph_problems
 from mp_gym.asm.model import ASM, EnvItem, ParameterDecl, Position, State, Transition
+from mp_gym.asm.safe_xml import read_source, safe_tree, tag_name
+from mp_gym.asm.schema import schema_problems
 from mp_gym.errors import ASMError, ParameterError, choices
 from mp_gym.vocabulary import (
     PRESHAPE_ALIASES,
@@ -46,158 +41,11 @@ from mp_gym.vocabulary import (
     check_vector,
 )
 
-#: Refuse inputs larger than this many bytes.
-MAX_BYTES = 1 << 20
-#: Deepest element nesting a valid ASM needs is 4 (statemachine/state/path/position).
-MAX_DEPTH = 12
-#: Attributes on one element (a valid ASM uses at most 4).
-MAX_ATTRIBUTES = 16
-#: Elements in one document.
-MAX_ELEMENTS = 50_000
-#: Namespace declarations in one document (the ASM language uses none; counted in the text,
-#: before lxml builds its maps of them).
-MAX_NAMESPACES = 64
 #: Largest magnitude of a number in an ASM (metres, kg): a table-top plan needs far less, and the
 #: translator's sums of positions and offsets stay finite (run-time bindings have the same bound).
 MAX_MAGNITUDE = 1e3
 
 PARAMETER_TYPES = ("position",)
-
-_DECLARATION = re.compile(r"<!(DOCTYPE|ENTITY|ELEMENT|ATTLIST)", re.IGNORECASE)
-_COMPRESSED_MAGIC = (b"\x1f\x8b", b"BZh", b"\xfd7zXZ", b"PK\x03\x04", b"\x28\xb5\x2f\xfd")
-_XMLNS = re.compile(r"\sxmlns[:=\s]")
-_ENCODING = re.compile(r"""\A\s*<\?xml[^>]*?\sencoding\s*=\s*["']([^"']*)["']""")
-
-
-def _parse_error(reason: str, **kwargs) -> ASMError:
-    return ASMError(reason, kind="parse", **kwargs)
-
-
-def _secure_parser() -> etree.XMLParser:
-    return etree.XMLParser(
-        # The text was decoded as UTF-8 and checked as such: libxml2 must read the same text, so
-        # an ``encoding="UTF-7"`` declaration cannot hide a ``<!DOCTYPE`` from that check.
-        encoding="utf-8",
-        resolve_entities=False,
-        no_network=True,
-        load_dtd=False,
-        dtd_validation=False,
-        huge_tree=False,
-        remove_comments=True,
-        remove_pis=True,
-        collect_ids=False,
-    )
-
-
-def _read_source(source: str | bytes | os.PathLike) -> tuple[bytes, str]:
-    """The raw bytes of ``source`` and the name to report errors under."""
-    if isinstance(source, bytes):
-        return source, "<string>"
-    if isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<"):
-        try:
-            return source.encode("utf-8"), "<string>"
-        except UnicodeEncodeError as exc:  # a lone surrogate: no UTF-8 text can hold it
-            raise _parse_error(
-                f"not UTF-8 text (character {exc.start} is a lone surrogate)",
-                line=source.count("\n", 0, exc.start) + 1,
-            ) from None
-    path = Path(source)
-    try:
-        with path.open("rb") as handle:
-            data = handle.read(MAX_BYTES + 1)
-    except (OSError, ValueError) as exc:  # ValueError: a NUL or a lone surrogate in the path
-        reason = getattr(exc, "strerror", None) or exc
-        name = str(path) if str(path).isprintable() else ascii(str(path))[1:-1]
-        raise _parse_error(f"cannot read the file: {reason}", file=name) from None
-    return data, str(path)
-
-
-def _safe_tree(data: bytes) -> etree._Element:
-    # Problems of the input as a whole are reported at line 1 (every rejection has a line).
-    if len(data) > MAX_BYTES:
-        raise _parse_error(
-            f"input larger than the limit of {MAX_BYTES} bytes; an ASM is a few KiB", line=1
-        )
-    if data.startswith(_COMPRESSED_MAGIC):
-        raise _parse_error("compressed input is not accepted; give the plain XML text", line=1)
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise _parse_error(
-            f"not UTF-8 text (byte {exc.start}); ASM files are UTF-8 XML",
-            line=data.count(b"\n", 0, exc.start) + 1,
-        ) from None
-    declared = _ENCODING.match(text)
-    if declared and declared.group(1).lower().replace("_", "-") not in ("utf-8", "utf8"):
-        raise _parse_error(
-            f"encoding '{declared.group(1)}' declared; ASM files are UTF-8 XML",
-            line=text.count("\n", 0, declared.start(1)) + 1,
-        )
-    found = _DECLARATION.search(text)
-    if found:
-        line = text.count("\n", 0, found.start()) + 1
-        raise _parse_error(
-            f"'<!{found.group(1)}' is not allowed: ASMs take no DTD and no entity declarations",
-            line=line,
-        )
-    for count, found in enumerate(_XMLNS.finditer(text), start=1):
-        if count > MAX_NAMESPACES:
-            raise _parse_error(
-                f"more than {MAX_NAMESPACES} namespace declarations",
-                line=text.count("\n", 0, found.start()) + 1,
-            )
-    try:
-        root = etree.fromstring(text.encode("utf-8"), _secure_parser())
-    except etree.XMLSyntaxError as exc:
-        line = max(exc.lineno or 1, 1)
-        message = str(exc.msg if hasattr(exc, "msg") else exc)
-        message = re.sub(r", line \d+, column \d+$", "", message)
-        raise _parse_error(f"malformed XML: {message}", line=line) from None
-    for count, element in enumerate(root.iter(), start=1):
-        if count > MAX_ELEMENTS:
-            raise _parse_error(f"more than {MAX_ELEMENTS} elements", line=element.sourceline or 0)
-        if not isinstance(element.tag, str):
-            raise _parse_error("entity references are not allowed", line=element.sourceline or 0)
-        # Namespace declarations (xmlns:p="...") are attributes in the text but not in .attrib:
-        # they count towards the limit too.
-        attributes = len(element.attrib) + _declared_namespaces(element)
-        if attributes > MAX_ATTRIBUTES:
-            raise _parse_error(
-                f"{attributes} attributes (namespace declarations included); at most "
-                f"{MAX_ATTRIBUTES} allowed",
-                line=element.sourceline or 0,
-                element=_tag(element),
-            )
-    _check_depth(root)
-    return root
-
-
-def _declared_namespaces(element: etree._Element) -> int:
-    """How many namespace declarations ``element`` itself carries."""
-    nsmap = element.nsmap
-    if not nsmap:
-        return 0
-    parent = element.getparent()
-    inherited = parent.nsmap if parent is not None else {}
-    return sum(1 for prefix, uri in nsmap.items() if inherited.get(prefix) != uri)
-
-
-def _check_depth(root: etree._Element) -> None:
-    stack = [(root, 1)]
-    while stack:
-        element, depth = stack.pop()
-        if depth > MAX_DEPTH:
-            raise _parse_error(
-                f"elements nested deeper than {MAX_DEPTH} levels",
-                line=element.sourceline or 0,
-                element=_tag(element),
-            )
-        stack.extend((child, depth + 1) for child in element)
-
-
-def _tag(element: etree._Element) -> str:
-    tag = element.tag if isinstance(element.tag, str) else "?"
-    return tag.split("}", 1)[1] if tag.startswith("{") else tag
 
 
 class _Reader:
@@ -207,7 +55,9 @@ class _Reader:
         self.problems: list[ASMError] = []
 
     def fail(self, element: etree._Element, reason: str) -> None:
-        self.problems.append(ASMError(reason, line=element.sourceline or 0, element=_tag(element)))
+        self.problems.append(
+            ASMError(reason, line=element.sourceline or 0, element=tag_name(element))
+        )
 
     # -- small value readers -------------------------------------------------------------------
 
@@ -246,15 +96,17 @@ class _Reader:
 
     def no_children(self, element) -> None:
         for child in element:
-            self.fail(child, f"unexpected element '{_tag(child)}' inside '{_tag(element)}'")
+            self.fail(child, f"unexpected element '{tag_name(child)}' inside '{tag_name(element)}'")
 
     def only_children(self, element, valid: tuple[str, ...]) -> list:
         kept = []
         for child in element:
-            if _tag(child) in valid:
+            if tag_name(child) in valid:
                 kept.append(child)
             else:
-                self.fail(child, choices(_tag(child), valid, f"element inside '{_tag(element)}'"))
+                self.fail(
+                    child, choices(tag_name(child), valid, f"element inside '{tag_name(element)}'")
+                )
         return kept
 
     def position(self, element, objects: set[str], params: set[str]) -> Position | None:
@@ -351,20 +203,20 @@ class _Reader:
             for sub in self.only_children(child, ("position", "approach")):
                 self.attributes(sub, ())
                 self.no_children(sub)
-                if _tag(sub) == "position":
+                if tag_name(sub) == "position":
                     position = self.numbers(sub, sub.text, 3, "position")
                 else:
                     approach = self.vector(sub, ParamSpec("approach", Kind.VECTOR))
-            if not any(_tag(s) == "position" for s in child):
+            if not any(tag_name(s) == "position" for s in child):
                 self.fail(
-                    child, f"{_tag(child)} '{attrs['name']}' needs a <position>x y z</position>"
+                    child, f"{tag_name(child)} '{attrs['name']}' needs a <position>x y z</position>"
                 )
             if size is None or position is None:
                 continue
             items.append(
                 EnvItem(
                     attrs["name"],
-                    _tag(child),
+                    tag_name(child),
                     shape,
                     size,
                     position,
@@ -405,7 +257,7 @@ class _Reader:
         spec = PRIMITIVES[Primitive(kind)]
         values: dict[str, Any] = {}
         for child in element:
-            tag = _tag(child)
+            tag = tag_name(child)
             try:
                 param = spec.param(tag)
             except ParameterError as exc:
@@ -422,7 +274,7 @@ class _Reader:
         except ParameterError as exc:
             self.fail(element, f"in state '{name}': {exc}")
         for required in spec.required:
-            if required not in values and not any(_tag(c) == required for c in element):
+            if required not in values and not any(tag_name(c) == required for c in element):
                 hint = " (a motion needs a target)" if required == "path" else ""
                 self.fail(
                     element,
@@ -477,9 +329,9 @@ class _Reader:
         for child in element:
             self.attributes(child, ())
             try:
-                event = Event(_tag(child))
+                event = Event(tag_name(child))
             except ValueError:
-                self.fail(child, choices(_tag(child), [e.value for e in Event], "event"))
+                self.fail(child, choices(tag_name(child), [e.value for e in Event], "event"))
                 ok = False
                 continue
             if event in events:
@@ -497,7 +349,7 @@ class _Reader:
 
 
 def _build(root: etree._Element, reader: _Reader) -> ASM | None:
-    if _tag(root) != "statemachine" or root.tag != "statemachine":
+    if tag_name(root) != "statemachine" or root.tag != "statemachine":
         reader.fail(root, f"the root element must be <statemachine>, not <{root.tag}>")
         return None
     attrs = reader.attributes(root, ("name",))
@@ -506,7 +358,7 @@ def _build(root: etree._Element, reader: _Reader) -> ASM | None:
     params: list[ParameterDecl] = []
     items: list[EnvItem] = []
     for tag in ("parameters", "environment"):
-        found = [c for c in children if _tag(c) == tag]
+        found = [c for c in children if tag_name(c) == tag]
         for extra in found[1:]:
             reader.fail(extra, f"<{tag}> given more than once")
         if found:
@@ -517,7 +369,7 @@ def _build(root: etree._Element, reader: _Reader) -> ASM | None:
     objects = {i.name for i in items}
     param_names = {p.name for p in params}
     states: list[State] = []
-    for element in (c for c in children if _tag(c) == "state"):
+    for element in (c for c in children if tag_name(c) == "state"):
         state = reader.state(element, objects, param_names)
         if state is None:
             continue
@@ -525,11 +377,11 @@ def _build(root: etree._Element, reader: _Reader) -> ASM | None:
             reader.fail(element, f"duplicate state name '{state.name}'")
             continue
         states.append(state)
-    if not states and not any(_tag(c) == "state" for c in children):
+    if not states and not any(tag_name(c) == "state" for c in children):
         reader.fail(root, "a statemachine needs at least one <state>")
     # Names of states that failed to read still count, so one mistake is reported once.
-    names = {c.get("name") for c in children if _tag(c) == "state" and c.get("name")}
-    transitions = [reader.transition(c, names) for c in children if _tag(c) == "transition"]
+    names = {c.get("name") for c in children if tag_name(c) == "state" and c.get("name")}
+    transitions = [reader.transition(c, names) for c in children if tag_name(c) == "transition"]
     terminal = {s.name for s in states if s.terminal}
     for transition in transitions:
         if transition is not None and transition.origin in terminal:
@@ -566,18 +418,14 @@ def parse_asm(source: str | bytes | os.PathLike, *, validate: Callable | None = 
         ASMError: with ``file``, ``line``, ``element`` of the first problem and every problem
             found in ``.problems``.
     """
-    data, file = _read_source(source)
+    data, file = read_source(source)
     try:
-        root = _safe_tree(data)
+        root = safe_tree(data)
         reader = _Reader()
         asm = _build(root, reader)
         if not reader.problems:
-            from mp_gym.asm.schema import schema_problems
-
             reader.problems.extend(schema_problems(root))
         if not reader.problems and asm is not None:
-            from mp_gym.asm.graph import graph_problems
-
             reader.problems.extend(graph_problems(asm))
         if reader.problems:
             problems = _first_line(reader.problems)
