@@ -30,7 +30,7 @@ HOOK = list(Preshape).index(Preshape.HOOK)
 
 
 def tilt_of(direction) -> np.ndarray:
-    """The normalised (tilt_x, tilt_y) whose :func:`~mp_gym.envs.spaces.tilted_approach` is
+    """The normalised (tilt_x, tilt_y) whose :func:`~mp_gym.geometry.tilted_approach` is
     ``direction`` (the inverse: d = (-cos ax sin ay, sin ax, -cos ax cos ay))."""
     d = np.asarray(direction, dtype=float)
     d = d / np.linalg.norm(d)

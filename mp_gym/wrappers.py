@@ -1,4 +1,5 @@
-"""Wrappers for learners: the primitive action as one Box (RAPS-style), for Stable-Baselines3."""
+"""Wrappers for learners: the primitive action as one Box (RAPS-style, for Stable-Baselines3),
+and the vision strategy's grasp proposal appended to a BoxEmpty observation."""
 
 from __future__ import annotations
 
@@ -8,8 +9,18 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from mp_gym.envs.spaces import MOVEMENT_LIST, PRESHAPE_LIST, PRIMITIVE_LIST, real_array
+from mp_gym.envs.spaces import (
+    MOVEMENT_LIST,
+    PRESHAPE_LIST,
+    PRIMITIVE_LIST,
+    real_array,
+    to_normalised,
+    yaw_to_normalised,
+)
+from mp_gym.geometry import env_yaw_deg
+from mp_gym.perception import point_cloud
 from mp_gym.seeding import stream
+from mp_gym.strategies import VIEW_POSE, Outcome, Vision, grasped_by, lifted_by
 
 
 class FlattenPrimitiveAction(gym.ActionWrapper):
@@ -100,8 +111,6 @@ class VisionProposal(gym.Wrapper):
         self._clear()
 
     def _clear(self) -> None:
-        from mp_gym.strategies import Vision
-
         self.vision = Vision(stream(self.seed, "strategy.vision"))
         self.proposal = None  # the Approach of the last look (mp_gym.strategies.Approach)
         self.looked = False  # the last step ended with a look
@@ -121,9 +130,6 @@ class VisionProposal(gym.Wrapper):
         return self._observe(obs), reward, terminated, truncated, info
 
     def _after(self, info: dict) -> None:
-        from mp_gym.perception import point_cloud
-        from mp_gym.strategies import VIEW_POSE, Outcome, grasped_by, lifted_by
-
         u = self.env.unwrapped
         primitive = info["primitive"]
         self.looked = False
@@ -152,15 +158,13 @@ class VisionProposal(gym.Wrapper):
 
     def features(self) -> np.ndarray:
         """The appended entries (:data:`FEATURES`) now."""
-        from mp_gym.envs.spaces import MAX_YAW_DEG, to_normalised
-
         f = np.zeros(len(self.FEATURES))
         f[1] = self.looks_empty
         a = self.proposal
         if a is not None:
             f[0], f[2] = 1.0, a.mode == "slide"
             f[3:6] = to_normalised(np.asarray(a.position, dtype=float))
-            f[6] = np.clip(-a.yaw / MAX_YAW_DEG, -1.0, 1.0)  # the env's yaw (env_action)
+            f[6] = yaw_to_normalised(env_yaw_deg(a.yaw))  # the env's yaw, as env_action sends it
             if a.slide_to is not None:
                 f[7:10] = to_normalised(np.array([*a.slide_to, a.position[2]], dtype=float))
         n = len(PRIMITIVE_LIST) + 1

@@ -19,6 +19,9 @@ Which keys a primitive reads follows from its declaration in :data:`mp_gym.vocab
 ``preshape`` the hand shape of move and grasp; the rest is ignored for that primitive. Omitted keys
 take their zero (the first choice, the centre of the range).
 
+``yaw`` turns the hand about its approach axis: for a top-down hand, clockwise seen from above
+(:func:`mp_gym.geometry.env_yaw_deg` converts a planner's counter-clockwise roll).
+
 Bad actions never reach MuJoCo. Out-of-range values are clipped: a Box entry to [-1, 1], a
 discrete index to [0, n - 1]. A ValueError that names the expected space is raised for a non-finite
 value (NaN, inf), a wrong shape, a non-real dtype (bool, complex, str, object, datetime), a
@@ -35,6 +38,7 @@ import numpy as np
 from gymnasium import spaces
 
 from mp_gym.asm.model import Position, State
+from mp_gym.geometry import tilted_approach
 from mp_gym.vocabulary import PRIMITIVES, Kind, Movement, Preshape, Primitive
 
 PRIMITIVE_LIST = tuple(Primitive)
@@ -45,15 +49,6 @@ WORKSPACE_LOW = np.array([-0.25, -0.20, 0.0])
 WORKSPACE_HIGH = np.array([0.25, 0.20, 0.35])
 MAX_YAW_DEG = 90.0
 MAX_TILT_DEG = 30.0
-
-
-def tilted_approach(tilt_x_deg: float, tilt_y_deg: float) -> tuple[float, float, float]:
-    """The top-down direction (0, 0, -1) turned about world x, then about world y."""
-    ax, ay = np.radians(tilt_x_deg), np.radians(tilt_y_deg)
-    v = np.array([0.0, np.sin(ax), -np.cos(ax)])  # about x
-    c, s = np.cos(ay), np.sin(ay)
-    v = np.array([v[0] * c + v[2] * s, v[1], -v[0] * s + v[2] * c])  # about y
-    return tuple(float(c) for c in v / np.linalg.norm(v))
 
 
 def primitive_action_space() -> spaces.Dict:
@@ -81,6 +76,12 @@ def to_normalised(world: np.ndarray) -> np.ndarray:
     return (
         2.0 * (np.asarray(world) - WORKSPACE_LOW) / (WORKSPACE_HIGH - WORKSPACE_LOW) - 1.0
     ).astype(np.float32)
+
+
+def yaw_to_normalised(yaw_deg: float) -> float:
+    """The env's yaw (deg) -> the action's normalised yaw, clipped to [-1, 1] (the inverse of
+    :func:`decode_action`'s scaling)."""
+    return np.clip(yaw_deg / MAX_YAW_DEG, -1.0, 1.0)
 
 
 def _short(value) -> str:

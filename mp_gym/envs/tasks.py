@@ -10,11 +10,14 @@ from __future__ import annotations
 
 from typing import Any
 
+import mujoco
 import numpy as np
 
 from mp_gym.envs.primitive_env import PrimitiveEnv
 from mp_gym.errors import UnknownNameError, choices
+from mp_gym.perception import estimate_top_grasp
 from mp_gym.vocabulary import Event, Primitive
+from mp_gym.world import ObjectPlacement, place_objects_in_box
 
 #: The 10 household objects (``envs/assets/objects``), in the spirit of the paper's Fig. 10.
 HOUSEHOLD = (
@@ -87,16 +90,12 @@ class BoxEmptyEnv(PrimitiveEnv):
         super().__init__(embodiment, **kwargs)
 
     def _world(self) -> dict:
-        from mp_gym.world import ObjectPlacement
-
         placements = [
             ObjectPlacement(kind, (0.3 + 0.1 * i, 0.3)) for i, kind in enumerate(self.object_kinds)
         ]
         return {"objects": placements, "box": True, "tray": True}
 
     def _sample_task(self) -> None:
-        from mp_gym.world import place_objects_in_box
-
         self._delivered = set()
         place_objects_in_box(
             self.model,
@@ -209,8 +208,6 @@ class GraspRobustnessEnv(PrimitiveEnv):
         super().__init__(embodiment, **kwargs)
 
     def _world(self) -> dict:
-        from mp_gym.world import ObjectPlacement
-
         return {"objects": [ObjectPlacement(self.object_kind, (0.0, 0.0))]}
 
     def _proprio_size(self) -> int:
@@ -224,8 +221,6 @@ class GraspRobustnessEnv(PrimitiveEnv):
         return np.concatenate([super()._proprio(), extra])
 
     def _sample_task(self) -> None:
-        from mp_gym.perception import estimate_top_grasp
-
         rng = self.np_random
         name = self._object_names()[0]
         pos, _ = self.world.object_pose(self.data, name)
@@ -233,12 +228,10 @@ class GraspRobustnessEnv(PrimitiveEnv):
         yaw = rng.uniform(-np.pi, np.pi)
         quat_yaw = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
         self.world.set_object_pose(self.data, name, (xy[0], xy[1], pos[2]), quat_yaw)
-        import mujoco
-
         mujoco.mj_forward(self.model, self.data)
         self._success = self._lost = False
         self.approach = estimate_top_grasp(
-            self, self.approach_height, self.approach_error, self.stream("approach")
+            self.robot, self.approach_height, self.approach_error, self.stream("approach")
         )
 
     def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
@@ -295,8 +288,6 @@ class PushPickEnv(PrimitiveEnv):
         super().__init__(embodiment, **kwargs)
 
     def _world(self) -> dict:
-        from mp_gym.world import ObjectPlacement
-
         return {
             "objects": [
                 ObjectPlacement(self.target, (0.05, -0.04), name="target"),

@@ -74,7 +74,7 @@ def expected_cost(spec: dict) -> float:
 
 
 def _tilt_of(direction) -> tuple[float, float]:
-    """The (about x, about y) tilt in degrees of :func:`mp_gym.envs.spaces.tilted_approach`."""
+    """The (about x, about y) tilt in degrees of :func:`mp_gym.geometry.tilted_approach`."""
     d = np.asarray(direction, dtype=float)
     ax = np.arcsin(np.clip(d[1], -1.0, 1.0))
     ay = np.arctan2(-d[0], -d[2])

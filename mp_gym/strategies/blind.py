@@ -1,0 +1,224 @@
+"""The blind strategies of the box-emptying task (Sec. 5.2, Fig. 16(a)): they sense no cloud.
+
+- :class:`RandomBlind`: top grasps uniformly at random inside the known box. It senses nothing,
+  so it cannot tell when the box is empty: as in the paper, "a person" decides the end; here that
+  person is the simulator's ground truth (no object in the box), the only ground truth any
+  strategy reads.
+- :class:`BlindExploration`: a raster over the known box of moves down until contact (the place
+  primitive: F/T contact). Proprioception tells the box bottom from an object, since the box
+  pose is known: a contact above the bottom is an object, and the approach is generated over the
+  contact (the tactile centroid of the touching finger, or the palm). On the bottom, the hand
+  moves along the bottom with its fingers (the robust grasp's sliding close) until the tactile
+  sensors feel an object. The task ends after a whole pass over the box finds nothing: no grasp
+  whose grasping pads met anything but the known bottom and walls
+  (:data:`mp_gym.strategies.loop.BOX_TOUCH`). The raster keeps the open fingers' outer faces
+  inside the walls (:func:`~mp_gym.strategies.footprint.open_hand_bounds`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mp_gym.geometry import wrap_roll_deg
+from mp_gym.strategies.actions import GUARDED, TRANSIT_Z, Approach, Arm, Outcome
+from mp_gym.strategies.base import Strategy
+from mp_gym.strategies.footprint import (
+    FINGER_REACH,
+    SLIDE_MARGIN,
+    SLIDE_MAX_HEIGHT,
+    SLIDE_STOP,
+    hook_press,
+    open_hand_bounds,
+)
+
+
+class RandomBlind(Strategy):
+    """Uniform top grasps inside the known box (position and roll); a person ends the run."""
+
+    name = "random_blind"
+
+    def __init__(self, rng, *, margin: float = 0.02) -> None:
+        super().__init__(rng)
+        self.margin = margin
+
+    def next_approach(self, arm: Arm) -> Approach | None:
+        if not arm.u.in_box():  # "the person": the only ground truth a strategy reads
+            return None
+        box = arm.u.world.box
+        lo = np.asarray(box.lower[:2]) + self.margin
+        hi = np.asarray(box.upper[:2]) - self.margin
+        x, y = self.rng.uniform(lo, hi)
+        yaw = float(self.rng.uniform(-90.0, 90.0))
+        return Approach((float(x), float(y), TRANSIT_Z), yaw, mode="descend", source="random")
+
+
+class BlindExploration(Strategy):
+    """A raster of moves down to contact over the known box (Fig. 16(a)); an object contact gives
+    the approach, a bottom contact starts a move along the bottom (the fingers' sliding close)
+    until a tactile contact. Ends after a whole pass finds nothing: no probe lands on an object
+    and no sweep's grasping pads meet one.
+
+    Retries over one contact turn the hand's roll by 90 degrees each time (an object too wide
+    between the pads one way is grasped across the other). Touches that never lead to a lift
+    stop counting as findings after ``give_up`` in a row: the strategy then takes what it keeps
+    touching for the box, so a run ends rather than grasping at the same spot for ever.
+
+    Args:
+        spacing: metres between the raster's probes.
+        retries: approaches over one contact location before the raster moves on.
+        bottom_tolerance: a contact this far (m) above the known bottom is an object (bottom
+            contacts read within 1 mm; an 18 mm marker rolling under the probe 6-12 mm).
+        sweep_bottom: on a bottom contact, sweep the fingers along the bottom (False: probe
+            only, the next probe follows).
+        give_up: fruitless touches in a row (touched, not lifted) after which touches no longer
+            keep the exploration going.
+    """
+
+    name = "blind_exploration"
+
+    def __init__(
+        self,
+        rng,
+        *,
+        spacing: float = 0.04,
+        retries: int = 3,
+        bottom_tolerance: float = 0.005,
+        yaw: float = 0.0,
+        sweep_bottom: bool = True,
+        give_up: int = 40,
+        slide_walls: bool = True,
+    ) -> None:
+        super().__init__(rng)
+        self.spacing = spacing
+        self.retries = retries
+        self.bottom_tolerance = bottom_tolerance
+        self.yaw = yaw
+        self.sweep_bottom = sweep_bottom
+        self.give_up = give_up
+        self.slide_walls = slide_walls
+        self._slides: dict[int, int] = {}  # raster spot -> objects slid off the walls there
+        self._grid: list[tuple[float, float]] = []
+        self._index = 0
+        self._empty_probes = 0
+        self._fruitless = 0
+        self._here = 0
+        self._tries: dict[int, int] = {}
+
+    def _raster(self, box) -> list[tuple[float, float]]:
+        lo, hi = open_hand_bounds(box, self.yaw)
+        xs = np.linspace(lo[0], hi[0], max(2, int(np.ceil((hi[0] - lo[0]) / self.spacing)) + 1))
+        ys = np.linspace(lo[1], hi[1], max(2, int(np.ceil((hi[1] - lo[1]) / self.spacing)) + 1))
+        grid = []
+        for i, y in enumerate(ys):  # boustrophedon, as Fig. 16(a)
+            for x in xs if i % 2 == 0 else xs[::-1]:
+                grid.append((float(x), float(y)))
+        return grid
+
+    def restart(self) -> None:
+        """Begin a new whole pass (a caller found an object by other means)."""
+        self._empty_probes = 0
+        self._fruitless = 0
+
+    def next_approach(self, arm: Arm) -> Approach | None:
+        box = arm.u.world.box
+        if not self._grid:
+            self._grid = self._raster(box)
+        floor = box.lower[2]
+        bottom_tcp = floor + FINGER_REACH
+        while self._empty_probes < len(self._grid):
+            self._here = self._index % len(self._grid)
+            x, y = self._grid[self._here]
+            self._index += 1
+            arm.move((x, y, TRANSIT_Z), self.yaw)
+            z = arm.descend_until_contact((x, y), floor, self.yaw)
+            if z is None:  # no contact in reach (cannot happen over a bottom): next probe
+                arm.move((x, y, TRANSIT_Z), self.yaw)
+                self._empty_probes += 1
+                continue
+            cx, cy = self._contact_xy(arm)
+            on_wall = not box.contains((cx, cy, 0.0), margin=-0.002, xy_only=True)
+            if z > bottom_tcp + self.bottom_tolerance and not on_wall:
+                # proprioception: above the known bottom and inside the known walls, an
+                # object: approach over the contact, as far as the open fingers stay off the
+                # walls, the roll turned on each retry here
+                if self._fruitless < self.give_up:
+                    self._empty_probes = 0
+                else:
+                    self._empty_probes += 1
+                yaw = wrap_roll_deg(self.yaw + 90.0 * (self._tries.get(self._here, 0) % 2))
+                lo, hi = open_hand_bounds(box, yaw)
+                gx = float(np.clip(cx, lo[0], hi[0]))
+                gy = float(np.clip(cy, lo[1], hi[1]))
+                arm.move((x, y, z + 0.03), self.yaw, movement=GUARDED)
+                top = z - FINGER_REACH  # the open fingertips touched its top
+                plan = self._slide_plan(box, (cx, cy), (gx, gy), top)
+                if plan is not None:
+                    self._slides[self._here] = self._slides.get(self._here, 0) + 1
+                    press, target, roll = plan
+                    return Approach(
+                        (*press, top), roll, mode="slide", source="slide", slide_to=target
+                    )
+                return Approach((gx, gy, z + 0.03), yaw, source="object_contact")
+            if on_wall or not self.sweep_bottom:  # the box itself: next probe
+                arm.move((x, y, TRANSIT_Z), self.yaw)
+                self._empty_probes += 1
+                continue
+            # the bottom: move along it with the fingers until a tactile contact (the grasp)
+            self._empty_probes += 1
+            return Approach(
+                (x, y, z), self.yaw, mode="here", always_counts=False, source="bottom_sweep"
+            )
+        self.gave_up = self._fruitless >= self.give_up
+        return None
+
+    def _slide_plan(self, box, contact, grasp, top: float):
+        """An object touched so near a wall that the grasp, kept inside the walls, lands 2 cm
+        or more off the contact: slide it off the wall by as much (the hook pressing it at the
+        contact, as near as the hand's footprint keeps off the rims), twice at most per raster
+        spot, if it is low. None: grasp it where it is."""
+        move = np.subtract(grasp, contact)
+        distance = float(np.hypot(*move))
+        low = top - box.lower[2] <= SLIDE_MAX_HEIGHT
+        if not self.slide_walls or distance < 0.02 or not low:
+            return None
+        if self._slides.get(self._here, 0) >= 2:
+            return None
+        roll, press = hook_press(contact, move, box)
+        if float(np.hypot(*(press - contact))) > 0.015:  # the press would miss the object
+            return None
+        target = press + move * (1.0 + (SLIDE_MARGIN + SLIDE_STOP) / distance)
+        return (float(press[0]), float(press[1])), (float(target[0]), float(target[1])), roll
+
+    def _contact_xy(self, arm: Arm) -> tuple[float, float]:
+        """Where the hand touched: the force-weighted tactile centroid of the touching fingers,
+        or the palm's position when only the wrist F/T felt it."""
+        tactile = arm.u.robot.sensors.tactile()
+        points = [c for force, c in tactile.values() if force >= 0.3 and np.all(np.isfinite(c))]
+        pos = arm.tcp()
+        if points:
+            c = np.mean(points, axis=0)
+            return float(c[0]), float(c[1])
+        return float(pos[0]), float(pos[1])
+
+    def feedback(self, approach: Approach, outcome: Outcome) -> None:
+        if approach.mode == "slide":  # the object moved: look for it here again, a new pass
+            self._empty_probes = 0
+            self._index = max(self._index - 1, 0)
+            return
+        if outcome.lifted:
+            self._fruitless = 0
+            self._empty_probes = 0
+            self._tries[self._here] = 0
+            return
+        if not (outcome.touched or approach.source == "object_contact"):
+            return  # a sweep that met nothing
+        self._fruitless += 1
+        if outcome.touched and self._fruitless < self.give_up:
+            self._empty_probes = 0  # the fingers met an object
+        tries = self._tries.get(self._here, 0)
+        if tries < self.retries:
+            # the object is still about here: probe this spot again before moving on
+            self._tries[self._here] = tries + 1
+            self._index = max(self._index - 1, 0)
+        else:
+            self._tries[self._here] = 0

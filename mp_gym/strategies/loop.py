@@ -1,0 +1,129 @@
+"""The pick and place loop of Fig. 14: a strategy's approaches attempted until it is done.
+
+:func:`empty_box` runs the loop until the strategy is done or the attempt bound is reached, and
+counts the attempts per object removed; :func:`attempt` is one approach, grasp and lift, then the
+delivery to the tray if held (:func:`slide` for a slide off a wall). Ground truth is read for the
+record only (objects remaining per attempt, the box emptied), never to decide an approach.
+"""
+
+from __future__ import annotations
+
+from mp_gym.strategies.actions import (
+    HOOK,
+    TRANSIT_Z,
+    Approach,
+    Arm,
+    Outcome,
+    deliver,
+    lift,
+    lifted_by,
+    reach_and_grasp,
+    slide_steps,
+)
+from mp_gym.strategies.base import Strategy
+
+#: A grasping-pad contact this far (m) from the known box bottom and walls is an object.
+BOX_TOUCH = 0.012
+
+
+def attempt(arm: Arm, approach: Approach) -> Outcome:
+    """Approach, grasp, lift; if held, carry to the tray, place and release; else open."""
+    x, y, _ = approach.position
+    yaw = approach.yaw
+    if approach.mode == "slide":
+        return slide(arm, approach)
+    box = arm.u.world.box
+    floor = box.lower[2]
+    contact = None
+    if approach.mode == "descend":
+        arm.move((x, y, TRANSIT_Z), yaw)
+        contact = arm.descend_until_contact((x, y), floor, yaw)
+    steps = reach_and_grasp(approach)
+    if approach.mode == "above":
+        for action in steps[:-1]:
+            arm.step(**action)
+    info = arm.step(**steps[-1])
+    # tactile: held, or a grasping pad met something that is not the known box (the fingers'
+    # stop alone does not tell an object from fingers curled onto the bottom or a wall)
+    detector = arm.u.factory.detector
+    touched = (
+        detector.stable()
+        or "grasp_stable" in info["events"]
+        or any(
+            c[2] > floor + BOX_TOUCH and box.contains(c, BOX_TOUCH, xy_only=True)
+            for c in detector.grip_contacts()
+        )
+    )
+    info = arm.step(**lift(x, y, yaw))
+    lifted = lifted_by(info)
+    events = list(info["events"])
+    if lifted:
+        for action in deliver(yaw):
+            arm.step(**action)
+    arm.open_and_retreat()
+    arm.move((*arm.tcp()[:2], TRANSIT_Z), yaw)
+    return Outcome(touched=bool(touched), lifted=bool(lifted), contact_z=contact, events=events)
+
+
+def slide(arm: Arm, approach: Approach) -> Outcome:
+    """Slide an object (:func:`~mp_gym.strategies.actions.slide_steps`), then straight up with
+    the hook kept."""
+    *reach, push = slide_steps(approach)
+    for action in reach:
+        arm.step(**action)
+    info = arm.step(**push)
+    arm.move((*arm.tcp()[:2], TRANSIT_Z), approach.yaw, preshape=HOOK)  # opening would kick it
+    return Outcome(touched=info["event"] == "success", lifted=False, events=list(info["events"]))
+
+
+def empty_box(
+    env, strategy: Strategy, *, max_attempts: int = 150, max_primitives: int = 6000
+) -> dict:
+    """Run the pick and place loop until the strategy is done or a bound is reached.
+
+    Returns per run: ``attempts_by_remaining`` (objects in the box when the attempts were made ->
+    attempts until that number dropped), ``attempts``, ``emptied``, ``stopped`` (why it ended:
+    ``strategy_done``, ``strategy_gave_up`` (:attr:`Strategy.gave_up`), ``attempt_bound`` or
+    ``primitive_bound``),
+    ``delivered`` and ``primitives``. The record reads the ground truth (``in_box``); the
+    strategy does not (but for the random-blind "person").
+    """
+    u = env.unwrapped
+    arm = Arm(env)
+    counts: dict[int, int] = {}
+    remaining = len(u.in_box())
+    current = 0
+    attempts = 0
+    slides = 0
+    stopped = "strategy_done"
+    while True:
+        if attempts >= max_attempts:
+            stopped = "attempt_bound"
+            break
+        if arm.steps >= max_primitives:
+            stopped = "primitive_bound"
+            break
+        approach = strategy.next_approach(arm)
+        if approach is None:
+            stopped = "strategy_gave_up" if strategy.gave_up else "strategy_done"
+            break
+        outcome = attempt(arm, approach)
+        strategy.feedback(approach, outcome)
+        slides += approach.mode == "slide"
+        if approach.always_counts or outcome.touched or outcome.lifted:
+            attempts += 1
+            current += 1
+        now = len(u.in_box())
+        if now < remaining:
+            counts[remaining] = current  # levels skipped at once (two objects out) get none
+            remaining, current = now, 0
+    return {
+        "attempts_by_remaining": {str(k): v for k, v in sorted(counts.items(), reverse=True)},
+        "attempts": attempts,
+        "emptied": not u.in_box(),
+        "left_in_box": len(u.in_box()),
+        "delivered": len(u.in_tray()),
+        "stopped": stopped,
+        "primitives": arm.steps,
+        "slides": slides,
+    }

@@ -1,0 +1,362 @@
+"""Box-emptying strategies (mp_gym.strategies): the vision and blind strategies' choices, the hand
+footprint they read, and the pick and place loop's attempts and slides in the BoxEmpty env."""
+
+from types import SimpleNamespace
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from test_perception import BOX, slab
+
+import mp_gym  # noqa: F401  (registers the environments)
+from mp_gym.perception import HeightMap, box_segments, point_cloud
+from mp_gym.strategies import (
+    TRANSIT_Z,
+    Approach,
+    Arm,
+    BlindExploration,
+    Outcome,
+    Vision,
+    attempt,
+    empty_box,
+    slide,
+)
+from mp_gym.strategies.footprint import (
+    FINGER_REACH,
+    HAND_HALF_SPAN,
+    HAND_HALF_WIDTH,
+    SLIDE_STOP,
+    WALL_CLEARANCE,
+    clear_of_walls,
+    fingers_clear,
+    open_hand_bounds,
+    slide_off_walls,
+)
+
+
+def test_vision_does_not_repeat_a_failed_grasp():
+    """After a grasp that did not lift, the same object is approached differently: turned 90
+    degrees where its length fits between the pads, else moved along its length."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("juice_box",))
+    env.reset(seed=0)
+    arm = Arm(env)
+    vision = Vision(np.random.default_rng(0))
+    first = vision.next_approach(arm)
+    (segment,) = vision.last_segments
+    assert segment.length < 0.086  # 64 mm long (its sides seen too): it fits turned
+    vision.feedback(first, Outcome(touched=True, lifted=False))
+    turned = vision.next_approach(arm)
+    assert abs(((turned.yaw - first.yaw) % 180.0) - 90.0) < 10.0  # each view's noise: a few deg
+    vision.feedback(turned, Outcome(touched=True, lifted=False))
+    moved = vision.next_approach(arm)
+    assert min((moved.yaw - first.yaw) % 180.0, (first.yaw - moved.yaw) % 180.0) < 10.0
+    shift = np.hypot(moved.position[0] - first.position[0], moved.position[1] - first.position[1])
+    assert shift > 0.01
+    env.close()
+
+
+def test_vision_prefers_a_segment_the_open_hand_fits():
+    """A long object lying along a wall, too close to it for the open fingers on its near side,
+    is left for later while another object can be grasped clear of the walls; alone, it is still
+    tried."""
+    box = BOX
+    by_wall = slab((0.105, -0.09), (0.009, 0.06), 0.03)  # 18 mm x 12 cm, 16 mm from the wall
+    centre = slab((-0.03, -0.09), (0.03, 0.02), 0.05)
+    (segment,) = box_segments(by_wall, box)
+    assert clear_of_walls(segment, box)[1] is False
+    for seed in range(12):
+        approach = Vision(np.random.default_rng(seed)).choose(np.vstack([by_wall, centre]), box)
+        x, y, _ = approach.position
+        assert np.hypot(x + 0.03, y + 0.09) < 0.02, (seed, approach)
+        a = np.radians(approach.yaw)
+        for sign in (1, -1):  # both finger sides' outer faces inside the walls
+            tip = np.array([x, y]) + sign * HAND_HALF_SPAN * np.array([np.cos(a), np.sin(a)])
+            assert box.contains((*tip, 0.05), xy_only=True)
+    alone = Vision(np.random.default_rng(0)).choose(by_wall, box)
+    assert alone is not None and abs(alone.position[0] - 0.105) < 0.05
+
+
+def test_closing_on_the_empty_bottom_is_not_touching_an_object():
+    """A bottom sweep where no object lies: the fingers curl onto the bottom and stop there,
+    which is no object (the blind exploration ends only when its probes touch nothing)."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    can = u.world.object_pose(u.data, u._object_names()[0])[0]
+    x = -0.05 if can[0] > 0 else 0.05  # the other half of the box
+    arm = Arm(env)
+    arm.move((x, -0.09, TRANSIT_Z), 0.0)
+    z = arm.descend_until_contact((x, -0.09), u.world.box.lower[2], 0.0)
+    assert z is not None and z < u.world.box.lower[2] + FINGER_REACH + 0.012  # the bottom
+    outcome = attempt(arm, Approach((x, -0.09, z), 0.0, mode="here", always_counts=False))
+    assert not outcome.touched and not outcome.lifted
+    assert u.in_box()  # the can is still there
+    env.close()
+
+
+def test_vision_feels_for_what_the_camera_cannot_see():
+    """A marker lying against the wall nearest the head camera is hidden behind that wall: the
+    cloud shows no segment, and the vision strategy feels the box before calling it empty."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("marker",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    info = u.world.object(u._object_names()[0])
+    box = u.world.box
+    lying = [box.lower[0] + 0.013, -0.09, box.lower[2] + 0.0095, np.sqrt(0.5), 0, 0, np.sqrt(0.5)]
+    u.data.qpos[info.qpos_adr : info.qpos_adr + 7] = lying  # along the -x wall, 13 mm from it
+    u.data.qvel[info.qvel_adr : info.qvel_adr + 6] = 0.0
+    mujoco.mj_forward(u.model, u.data)
+    for _ in range(250):
+        mujoco.mj_step(u.model, u.data)
+    arm = Arm(env)
+    arm.view()
+    assert box_segments(point_cloud(u.robot), box) == []  # the wall hides it
+    approach = Vision(np.random.default_rng(0), feel_hidden=False).next_approach(arm)
+    assert approach is None  # the camera alone would call the box empty
+    approach = Vision(np.random.default_rng(0)).next_approach(arm)
+    # the probes find it (or push it, rolling, into the camera's view)
+    marker = u.world.object_pose(u.data, info.name)[0]
+    assert approach is not None, "the box was called empty with the marker in it"
+    # over the 13 cm marker (its centre, or an end the probe touched)
+    assert np.hypot(*(np.asarray(approach.position[:2]) - marker[:2])) < 0.1
+    env.close()
+
+
+def test_hand_footprint_constants_cover_the_model():
+    """The strategies' wall checks read the open hand's footprint from constants: they must
+    cover every collision geom of the open hand below its base (a finger's proximal link 1 mm
+    wider than the constant landed on the wall's rim at the raster's edge)."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    arm = Arm(env)
+    arm.move((0.0, -0.09, TRANSIT_Z), 0.0)  # open, opposition axis along world x
+    m, d = u.model, u.data
+    tcp = arm.tcp()
+    hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "hand")
+    extent = np.zeros(2)
+    for g in range(m.ngeom):
+        body = int(m.geom_bodyid[g])
+        while body not in (0, hand):
+            body = int(m.body_parentid[body])
+        if body != hand or (m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0):
+            continue
+        centre, half = m.geom_aabb[g][:3], m.geom_aabb[g][3:]
+        corners = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)])
+        world = (corners * half + centre) @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+        if world[:, 2].min() > tcp[2] + 0.099:  # the hand's base (10 cm up) clears the walls
+            continue
+        extent = np.maximum(extent, np.abs(world[:, :2] - tcp[:2]).max(axis=0))
+    env.close()
+    assert extent[0] <= HAND_HALF_SPAN + 1e-3 and extent[0] > HAND_HALF_SPAN - 0.005, extent
+    assert extent[1] <= HAND_HALF_WIDTH + 1e-3 and extent[1] > HAND_HALF_WIDTH - 0.005, extent
+
+
+def test_blind_exploration_of_an_empty_box_ends_after_one_pass():
+    """Over an empty box every probe of the raster lands on the bottom and every sweep meets
+    nothing: the strategy calls the box empty after one pass, without a counted attempt (probes
+    at the raster's edge used to land on the wall's rim and read as objects)."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",), max_episode_steps=10**5)
+    env.reset(seed=0)
+    u = env.unwrapped
+    u.world.set_object_pose(u.data, u._object_names()[0], (0.5, 0.5, 0.05))  # out of the box
+    mujoco.mj_forward(u.model, u.data)
+    strategy = BlindExploration(np.random.default_rng(0))
+    result = empty_box(env, strategy, max_attempts=20)
+    env.close()
+    assert result["stopped"] == "strategy_done" and result["attempts"] == 0, result
+    # a probe is 3 primitives and its sweep 4: one pass, nothing retried
+    assert result["primitives"] <= 7 * len(strategy._grid), result
+
+
+def test_a_descend_approach_grasps_at_its_roll():
+    """A bottle lying along x is grasped only across it: a top grasp that moves down to contact
+    at roll 90 must descend, grasp and lift at that roll (the descent and the lift used to turn
+    the hand back to roll 0, so random blind grasps all had roll 0).
+
+    A rate over seeds (the sensor noise differs): measured 43 of 50 lifted at roll 90 (seeds
+    0-19 unset, 0-9 with MPGYM_PERTURB=1, 10-19 with 2 and 3), 0 of 10 at roll 0."""
+
+    def lifted(seed: int) -> bool:
+        env = gym.make("BoxEmpty-Tombatossals-v0", objects=("bottle",), max_episode_steps=10**5)
+        env.reset(seed=seed)
+        u = env.unwrapped
+        s = np.sqrt(0.5)
+        bottle = u._object_names()[0]
+        u.world.set_object_pose(u.data, bottle, (-0.02, -0.10, 0.038), (s, 0.0, s, 0.0))
+        mujoco.mj_forward(u.model, u.data)
+        arm = Arm(env)
+        outcome = attempt(arm, Approach((-0.02, -0.10, TRANSIT_Z), 90.0, mode="descend"))
+        env.close()
+        return outcome.lifted and not u.in_box()
+
+    wins = [lifted(seed) for seed in range(10)]
+    assert sum(wins) >= 5, wins
+
+
+def test_the_strategies_roll_is_the_hands_roll_seen_from_above():
+    """A strategy's roll is the opposition axis's angle from world x, counter-clockwise seen
+    from above (as the segments measure it); the env's yaw turns the hand about its approach
+    axis, which points down. Mixing the two mirrored every grasp not at 0 or 90 degrees."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    arm = Arm(env)
+    for roll in (30.0, -60.0):
+        arm.move((0.0, -0.09, TRANSIT_Z), roll)
+        pads = u.robot.hand.pad_centres()
+        axis = pads["f1"] + pads["f2"] - 2 * pads["thumb"]
+        angle = np.degrees(np.arctan2(axis[1], axis[0]))
+        assert abs((angle - roll + 90) % 180 - 90) < 5, (roll, angle)
+    env.close()
+
+
+def test_vision_grasps_a_slab_lying_at_any_yaw():
+    """A speaker lying flat at 30 and 148 degrees: the segment's narrow axis gives the roll, and
+    the grasp across it lifts the speaker (with the roll mirrored, both failed)."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("speaker",), max_episode_steps=10**5)
+    u = env.unwrapped
+    for angle in (30.0, 148.0):
+        env.reset(seed=0)
+        half = np.radians(angle) / 2
+        speaker = u._object_names()[0]
+        u.world.set_object_pose(
+            u.data, speaker, (0.0, -0.09, 0.0275), (np.cos(half), 0.0, 0.0, np.sin(half))
+        )
+        mujoco.mj_forward(u.model, u.data)
+        arm = Arm(env)
+        arm.view()
+        approach = Vision(np.random.default_rng(0)).choose(point_cloud(u.robot), u.world.box)
+        outcome = attempt(arm, approach)
+        assert outcome.lifted and not u.in_box(), (angle, approach, outcome)
+    env.close()
+
+
+class _ProbeArm:
+    """The few Arm calls the blind exploration makes, over a box whose every probe lands
+    ``contact`` m above the bottom (no physics)."""
+
+    def __init__(self, contact: float) -> None:
+        box = BOX
+        sensors = SimpleNamespace(tactile=dict)
+        self.u = SimpleNamespace(
+            world=SimpleNamespace(box=box), robot=SimpleNamespace(sensors=sensors)
+        )
+        self._z = box.lower[2] + FINGER_REACH + contact
+        self._xy = (0.0, 0.0)
+
+    def move(self, xyz, yaw=None, movement=0, preshape=2):
+        self._xy = tuple(xyz[:2])
+
+    def descend_until_contact(self, xy, floor_z, yaw):
+        self._xy = tuple(xy)
+        return self._z
+
+    def tcp(self):
+        return np.array([*self._xy, self._z])
+
+
+def test_blind_exploration_says_when_it_gave_up():
+    """Touches that never lead to a lift end the exploration after ``give_up`` of them, and it
+    says so (the run's ``stopped`` is then ``strategy_gave_up``, not ``strategy_done``); a pass
+    that touches nothing ends without giving up."""
+    for contact, gave_up in ((0.03, True), (0.0, False)):
+        strategy = BlindExploration(np.random.default_rng(0), give_up=10)
+        arm = _ProbeArm(contact)
+        for _ in range(200):
+            approach = strategy.next_approach(arm)
+            if approach is None:
+                break
+            strategy.feedback(approach, Outcome(touched=contact > 0, lifted=False))
+        assert approach is None and strategy.gave_up is gave_up, (contact, strategy.gave_up)
+
+
+def test_slide_off_walls_plans_a_press_the_hook_fits():
+    """A slab lying flat against a wall is slid off it: pressed where the hook's footprint keeps
+    clear of the wall's rim and still lies on the slab, moved so far that its grasp fits; a
+    slab clear of the walls is not slid, nor is a marker too close to press."""
+    box = BOX
+    (speaker,) = box_segments(slab((0.04, -0.162), (0.07, 0.027), 0.045), box)
+    assert clear_of_walls(speaker, box)[1] is False
+    (press, target, roll) = slide_off_walls(speaker, box)
+    assert roll == 0.0  # the hand's long side along the -y wall
+    assert press[1] - HAND_HALF_WIDTH - WALL_CLEARANCE >= box.lower[1] - 1e-9
+    assert press[1] <= -0.162 + 0.027 - 0.005 + 1e-9  # on the slab
+    moved = type(speaker)(
+        speaker.centroid + np.array([*np.subtract(target, press), 0.0]),
+        speaker.top,
+        speaker.yaw,
+        speaker.width,
+        speaker.count,
+        speaker.length,
+    )
+    assert clear_of_walls(moved, box)[1] is True
+    (centred,) = box_segments(slab((0.0, -0.09), (0.07, 0.027), 0.045), box)
+    assert slide_off_walls(centred, box) is None
+    (marker,) = box_segments(slab((0.0, -0.176), (0.065, 0.009), 0.028), box)
+    assert slide_off_walls(marker, box) is None
+
+
+def test_the_slide_moves_a_slab_off_the_wall(speaker_at_wall):
+    """The slide primitive with the hook on a speaker lying flat against the -y wall moves it
+    off the wall (contact friction, the palm pressing within the force band), and the vision
+    strategy then grasps it where it could not before."""
+    env, _, _ = speaker_at_wall
+    u = env.unwrapped
+    name = u._object_names()[0]
+    box = u.world.box
+    before = u.world.object_pose(u.data, name)[0]
+    arm = Arm(env)
+    vision = Vision(np.random.default_rng(0))
+    approach = vision.next_approach(arm)
+    assert approach.mode == "slide", approach
+    (segment,) = vision.last_segments
+    assert not clear_of_walls(segment, box)[1]
+    outcome = slide(arm, approach)
+    after = u.world.object_pose(u.data, name)[0]
+    assert outcome.touched and not outcome.lifted
+    assert after[1] - before[1] > 0.03, (before, after)  # 3 cm or more off the wall
+    grasp = vision.next_approach(arm)
+    assert grasp.mode == "above"
+    (segment,) = vision.last_segments
+    assert clear_of_walls(segment, box)[1]  # its grasp now fits beside the wall
+
+
+def test_vision_prefers_a_segment_whose_fingers_land_on_the_bottom():
+    """A slab whose open fingers would land on a taller neighbour's top is left for later
+    while others have free space beside them down to the bottom: the height map of the cloud
+    tells where the fingers would land."""
+    box = BOX
+    floor = slab((0.0, -0.09), (0.13, 0.10), 0.01)
+    free = slab((-0.05, -0.09), (0.015, 0.04), 0.04)  # 3 cm x 8 cm, fingers close along x
+    hemmed = slab((0.05, -0.09), (0.015, 0.04), 0.04)
+    neighbour = slab((0.05 + 0.06, -0.09), (0.008, 0.04), 0.07)  # where a finger goes
+    cloud = np.vstack([floor, free, hemmed, neighbour])
+    segments = {round(float(s.centroid[0]), 2): s for s in box_segments(cloud, box)}
+    heights = HeightMap(cloud, box)
+    assert fingers_clear(heights, segments[-0.05], segments[-0.05].centroid[:2], box)
+    assert not fingers_clear(heights, segments[0.05], segments[0.05].centroid[:2], box)
+    for seed in range(8):
+        approach = Vision(np.random.default_rng(seed)).choose(cloud, box)
+        assert abs(approach.position[0] - 0.05) > 0.03, (seed, approach)  # never the hemmed one
+    alone = np.vstack([floor, hemmed, neighbour[neighbour[:, 1] > 10]])  # no neighbour
+    (segment,) = box_segments(alone, box)
+    assert fingers_clear(HeightMap(alone, box), segment, segment.centroid[:2], box)
+
+
+def test_blind_exploration_slides_a_touched_object_off_the_wall():
+    """An object touched so near a wall that the grasp, kept inside the walls, would land 2 cm
+    or more off the contact is slid off the wall by as much (twice at most per raster spot);
+    a tall one, or one the grasp reaches, is grasped where it is."""
+    box = BOX
+    blind = BlindExploration(np.random.default_rng(0))
+    lo, hi = open_hand_bounds(box, 90.0)  # the retry turned 90 degrees: fingers towards the wall
+    contact = (0.0, -0.15)  # 4 cm from the -y wall
+    grasp = (0.0, float(np.clip(contact[1], lo[1], hi[1])))
+    press, target, roll = blind._slide_plan(box, contact, grasp, top=0.045)
+    assert roll == 0.0 and press[1] >= box.lower[1] + HAND_HALF_WIDTH + WALL_CLEARANCE - 1e-9
+    assert target[1] - press[1] >= grasp[1] - contact[1] + SLIDE_STOP - 1e-9  # off the wall
+    assert blind._slide_plan(box, contact, grasp, top=0.10) is None  # tall: it would tip
+    assert blind._slide_plan(box, (0.0, -0.09), (0.0, -0.09), top=0.045) is None  # reached
+    blind._slides[blind._here] = 2
+    assert blind._slide_plan(box, contact, grasp, top=0.045) is None  # slid twice here

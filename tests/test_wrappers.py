@@ -1,0 +1,86 @@
+"""FlattenPrimitiveAction (mp_gym.wrappers): the Dict primitive action as one Box, on a stand-in
+env with the primitive action space (no physics)."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from mp_gym.envs.spaces import (
+    MOVEMENT_LIST,
+    PRESHAPE_LIST,
+    PRIMITIVE_LIST,
+    decode_action,
+    primitive_action_space,
+)
+from mp_gym.wrappers import FlattenPrimitiveAction
+
+
+class _PrimitiveSpaceEnv(gym.Env):
+    """Only the action space and the action mask of a primitive env."""
+
+    observation_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    action_space = primitive_action_space()
+
+    def action_masks(self) -> np.ndarray:
+        return np.array([True, True, True, True, False, True, True])
+
+
+@pytest.fixture
+def flat():
+    return FlattenPrimitiveAction(_PrimitiveSpaceEnv())
+
+
+def _flatten(flat, action: dict) -> np.ndarray:
+    """The Box action whose logits pick ``action``'s discrete entries."""
+    vector = np.full(flat.action_space.shape, -0.5, np.float32)
+    s = flat.SLICES
+    for key in ("primitive", "movement", "preshape"):
+        vector[s[key].start + action[key]] = 0.9
+    for key in ("position", "yaw", "tilt"):
+        vector[s[key]] = action[key]
+    return vector
+
+
+def test_the_box_covers_the_dict_action_and_its_slices_tile_it(flat):
+    assert flat.action_space == gym.spaces.Box(-1.0, 1.0, (21,), np.float32)
+    sizes = {"primitive": len(PRIMITIVE_LIST), "movement": len(MOVEMENT_LIST)}
+    sizes |= {"preshape": len(PRESHAPE_LIST), "position": 3, "yaw": 1, "tilt": 2}
+    covered = sorted(i for s in flat.SLICES.values() for i in range(s.start, s.stop))
+    assert covered == list(range(21))
+    assert {key: s.stop - s.start for key, s in flat.SLICES.items()} == sizes
+
+
+def test_a_dict_action_survives_the_round_trip_through_the_box(flat):
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        action = {
+            "primitive": int(rng.integers(len(PRIMITIVE_LIST))),
+            "position": rng.uniform(-1, 1, 3).astype(np.float32),
+            "yaw": rng.uniform(-1, 1, 1).astype(np.float32),
+            "tilt": rng.uniform(-1, 1, 2).astype(np.float32),
+            "movement": int(rng.integers(len(MOVEMENT_LIST))),
+            "preshape": int(rng.integers(len(PRESHAPE_LIST))),
+        }
+        back = flat.action(_flatten(flat, action))
+        assert back.keys() == action.keys()
+        for key, value in action.items():
+            np.testing.assert_array_equal(back[key], value)
+        assert flat.env.action_space.contains(back)
+        decode_action(back, flat.env.action_space)  # the env accepts it
+
+
+def test_bad_box_actions_are_refused_naming_the_box(flat):
+    for bad, why in (
+        (np.zeros(20, np.float32), "shape"),
+        (np.zeros((1, 21), np.float32), "shape"),
+        (np.full(21, np.nan, np.float32), "finite"),
+        (np.array(["0"] * 21), "real numbers"),
+        (np.zeros(21, bool), "real numbers"),
+    ):
+        with pytest.raises(ValueError, match=why) as error:
+            flat.action(bad)
+        assert "Box" in str(error.value)
+
+
+def test_the_action_mask_is_the_envs(flat):
+    assert flat.action_masks().tolist() == flat.env.action_masks().tolist()
