@@ -97,13 +97,13 @@ def scripted_actions(env, info: dict) -> list[dict]:
 
 
 class _RawReplay:
-    """A plant ``on_step`` hook that records the physics the env ran, so that raw ``mj_step``
-    can run exactly the same physics: the full state (``mj_getState``) every ``every`` control
-    ticks and the actuator controls of every tick. :meth:`replay` then steps a data of its own
-    from each snapshot through the recorded controls, one control period per tick, timing only
-    the ``mj_step`` calls: the same states, contacts and solver work as inside ``env.step``,
-    without the controllers. ``exact`` says whether each replay landed bitwise on the env's
-    next snapshot (it does when nothing but ``ctrl`` drives the physics).
+    """A plant step hook (``plant.step_hooks``) that records the physics the env ran, so that
+    raw ``mj_step`` can run exactly the same physics: the full state (``mj_getState``) every
+    ``every`` control ticks and the actuator controls of every tick. :meth:`replay` then steps a
+    data of its own from each snapshot through the recorded controls, one control period per
+    tick, timing only the ``mj_step`` calls: the same states, contacts and solver work as inside
+    ``env.step``, without the controllers. ``exact`` says whether each replay landed bitwise on
+    the env's next snapshot (it does when nothing but ``ctrl`` drives the physics).
 
     The hook costs one Python call and one copy of ``ctrl`` per tick and one ``mj_getState``
     per ``every`` ticks, a bias against the env side.
@@ -167,7 +167,8 @@ def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, i
     that a load change on a shared machine hits both alike."""
     _, info = env.reset(seed=seed)
     plant = env.unwrapped.plant
-    plant.on_step = raw
+    if raw is not None:
+        plant.step_hooks.append(raw)
     records = []
     try:
         for action in scripted_actions(env, info):
@@ -179,7 +180,8 @@ def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, i
             if raw is not None:
                 raw.replay()
     finally:
-        plant.on_step = None
+        if raw is not None:
+            plant.step_hooks.remove(raw)
     return records
 
 

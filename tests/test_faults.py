@@ -55,8 +55,9 @@ def _no_mujoco_log_in_the_repository(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
 
 
-def physics_state(env) -> np.ndarray:
-    model, data = env.unwrapped.model, env.unwrapped.data
+def physics_state(owner) -> np.ndarray:
+    """The full physics state of an env's (unwrapped) or a session's model and data."""
+    model, data = owner.model, owner.data
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state = np.empty(mujoco.mj_stateSize(model, spec))
     mujoco.mj_getState(model, data, state, spec)
@@ -104,7 +105,7 @@ def test_a_divergence_ends_the_primitive_and_the_next_reset_works(robot, kind):
     obs_fresh, _ = fresh.reset(seed=1)
     obs_again, info = env.reset(seed=1)
     np.testing.assert_array_equal(obs_again, obs_fresh)
-    np.testing.assert_array_equal(physics_state(env), physics_state(fresh))
+    np.testing.assert_array_equal(physics_state(env.unwrapped), physics_state(fresh.unwrapped))
     assert_same_model(env.unwrapped.model, fresh.unwrapped.model)
     obs, reward, *_, info = env.step(approach(info))
     assert info["event"] == "success" and np.all(np.isfinite(obs))
@@ -373,7 +374,7 @@ def test_dropout_reads_zero_stuck_repeats_and_noise_has_its_deviation():
     injector.install(robot, plant, np.random.default_rng(0))
     plant.step()
     assert not robot.sensors.wrench("hand").any()
-    assert robot.hand.finger_forces() == type(robot.hand).finger_forces(robot.hand)
+    assert robot.hand.finger_forces() == robot.hand.finger_forces(filtered=False)
     injector.faults = (StuckSensor(probability=1.0, ticks=1000),)
     injector.install(robot, plant, np.random.default_rng(0))
     plant.step()
@@ -385,14 +386,14 @@ def test_dropout_reads_zero_stuck_repeats_and_noise_has_its_deviation():
     assert robot.hand.finger_forces() == robot.hand.finger_forces()
     injector.faults = (SensorNoise(force_std=2.0, torque_std=0.0, tactile_std=0.0),)
     injector.install(robot, plant, np.random.default_rng(0))
-    true = type(robot.sensors).wrench(robot.sensors, "hand")
+    true = robot.sensors.wrench("hand", filtered=False)
     reads = np.array([robot.sensors.wrench("hand") for _ in range(2000)])
     noise = reads[:, :3] - true[:3]
     own = robot.sensors.noise.force_std  # the robot's own sensor noise adds in quadrature
     assert np.std(noise) == pytest.approx(np.hypot(2.0, own), rel=0.1)
     injector.uninstall()
-    assert "wrench" not in vars(robot.sensors) and "finger_forces" not in vars(robot.hand)
-    assert plant.on_step is None
+    assert not robot.sensors.read_filters and not robot.hand.read_filters
+    assert plant.step_hooks == []
 
 
 def test_faults_are_seeded_from_the_env_and_repeat_with_the_seed():
@@ -444,3 +445,157 @@ def test_bad_fault_arguments_are_mp_gym_errors():
     env = FaultInjection(gym.make("GraspRobustness-Melfa-v0"), LockedJoint(joint="elbow"))
     with pytest.raises(UnknownNameError, match="arm_joint1"):
         env.reset(seed=0)
+
+
+# -- the hooks the injector goes through -----------------------------------------------------------
+
+SENSOR_FAULTS = (
+    SensorNoise(force_std=1.0, torque_std=0.05, tactile_std=0.3),
+    SensorDropout(probability=0.2, ticks=3),
+    StuckSensor(probability=0.2, ticks=4),
+)
+MODEL_FAULTS = (
+    LockedJoint(joint=1),
+    WeakActuator(actuator=0, scale=0.5),
+    DeadActuator(actuator=2, announce=False),
+    SlippingGrip(friction_scale=0.5),
+)
+
+
+def readings(robot) -> list:
+    """Every reading a fault can change, filtered (as the controllers read them) or not."""
+    sensors, hand = robot.sensors, robot.hand
+    out = [sensors.wrench("hand"), sensors.wrench("world"), sensors.tactile_raw()]
+    out += [{name: total for name, (total, _) in sensors.tactile().items()}]
+    out += [hand.finger_forces(), hand.in_contact()]
+    return out + [sensors.wrench("hand", filtered=False), hand.finger_forces(filtered=False)]
+
+
+def same_reading(x, y) -> bool:
+    if isinstance(x, dict):
+        return list(x) == list(y) and all(np.array_equal(x[name], y[name]) for name in x)
+    return np.array_equal(x, y)
+
+
+def assert_same_readings(a: list, b: list) -> None:
+    for i, (x, y) in enumerate(zip(a, b, strict=True)):
+        assert same_reading(x, y), (i, x, y)
+
+
+def drive(session) -> None:
+    """Close the hand while the arm moves down: readings that change tick by tick."""
+    session.robot.arm.set_twist(np.array([0.0, 0.0, -0.05, 0.0, 0.0, 0.0]))
+    session.robot.hand.close()
+
+
+def test_read_filters_change_a_reading_where_it_is_produced_and_in_order():
+    robot = make_session("tombatossals").robot
+    sensors, hand = robot.sensors, robot.hand
+    frames = []
+
+    def shift(wrench, frame):
+        frames.append(frame)
+        return wrench + 1.0
+
+    def zero(forces):
+        return dict.fromkeys(forces, 0.0)
+
+    produced = sensors.wrench("world")
+    sensors.read_filters.add("wrench", shift)
+    sensors.read_filters.add("wrench", lambda wrench, frame: 2.0 * wrench)
+    np.testing.assert_array_equal(sensors.wrench("world"), 2.0 * (produced + 1.0))
+    np.testing.assert_array_equal(sensors.wrench("world", filtered=False), produced)
+    assert frames == ["world"]
+    hand.read_filters.add("finger_forces", zero)
+    assert set(hand.finger_forces().values()) == {0.0} and not any(hand.in_contact().values())
+    hand.read_filters.remove("finger_forces", zero)
+    with pytest.raises(mp_gym.MpGymError, match="read channel"):
+        sensors.read_filters.add("depth_image", zero)
+    with pytest.raises(ValueError):
+        hand.read_filters.remove("finger_forces", zero)
+    for fn in sensors.read_filters.installed("wrench"):
+        sensors.read_filters.remove("wrench", fn)
+    assert not sensors.read_filters and not hand.read_filters
+    np.testing.assert_array_equal(sensors.wrench("world"), produced)
+
+
+@pytest.mark.parametrize("faults", [SENSOR_FAULTS, MODEL_FAULTS], ids=["sensor", "model"])
+def test_the_injector_changes_no_class_and_no_method_of_the_robot_parts(faults):
+    session = make_session("tombatossals")
+    robot, plant = session.robot, session.plant
+    parts = [robot, robot.arm, robot.hand, robot.sensors, plant]
+    classes = {type(part): dict(vars(type(part))) for part in parts}
+    attributes = [set(vars(part)) for part in parts]
+
+    def unchanged():
+        assert {cls: dict(vars(cls)) for cls in classes} == classes
+        assert [set(vars(part)) for part in parts] == attributes
+        for part in parts:  # no instance attribute shadows one of its class
+            assert not set(vars(part)) & set(vars(type(part)))
+
+    injector = FaultInjector(faults)
+    drive(session)
+    injector.install(robot, plant, np.random.default_rng(0))
+    assert plant.step_hooks == [injector.on_step]
+    sensor_faults = faults is SENSOR_FAULTS
+    assert bool(robot.sensors.read_filters) == bool(robot.hand.read_filters) == sensor_faults
+    for _ in range(10):
+        plant.step()
+        readings(robot)
+    assert len(injector.active()) == len(faults)
+    unchanged()
+    injector.uninstall()
+    unchanged()
+    assert plant.step_hooks == [] and not robot.sensors.read_filters and not robot.hand.read_filters
+
+
+def test_sensor_faults_change_what_is_read_never_the_physics_nor_the_true_readings():
+    """Side by side with a never-faulted twin: while sensor faults act, the filtered readings
+    differ and everything else is bitwise the twin's; once uninstalled, every reading is too."""
+    faulted, twin = make_session("tombatossals"), make_session("tombatossals")
+    for session in (faulted, twin):
+        drive(session)
+    injector = FaultInjector(SENSOR_FAULTS)
+    injector.install(faulted.robot, faulted.plant, np.random.default_rng(0))
+    changed = set()
+    for _ in range(40):
+        faulted.plant.step()
+        twin.plant.step()
+        read, clean = readings(faulted.robot), readings(twin.robot)
+        changed |= {i for i, x in enumerate(read) if not same_reading(x, clean[i])}
+        assert_same_readings(read[-2:], clean[-2:])  # the true readings
+        np.testing.assert_array_equal(physics_state(faulted), physics_state(twin))
+    assert changed == {0, 1, 2, 3, 4, 5}, changed  # at some tick, every filtered reading
+    injector.uninstall()
+    assert_same_readings(readings(faulted.robot), readings(twin.robot))
+    for _ in range(5):
+        faulted.plant.step()
+        twin.plant.step()
+        assert_same_readings(readings(faulted.robot), readings(twin.robot))
+
+
+def test_model_faults_are_undone_to_the_last_bit_and_the_run_goes_on_as_never_faulted():
+    faulted, twin = make_session("tombatossals"), make_session("tombatossals")
+    pristine = model_fields(faulted.model)
+    injector = FaultInjector(MODEL_FAULTS)
+    injector.install(faulted.robot, faulted.plant, np.random.default_rng(0))
+    changed = model_fields(faulted.model)
+    assert {n for n in pristine if not np.array_equal(pristine[n], changed[n])} == {
+        "actuator_gainprm",
+        "actuator_biasprm",
+        "actuator_forcerange",
+        "actuator_group",
+        "geom_friction",
+        "dof_frictionloss",
+        "disableactuator",
+    }
+    injector.uninstall()
+    assert_same_model(faulted.model, twin.model)
+    assert_same_readings(readings(faulted.robot), readings(twin.robot))
+    for session in (faulted, twin):
+        drive(session)
+    for _ in range(20):
+        faulted.plant.step()
+        twin.plant.step()
+    assert_same_readings(readings(faulted.robot), readings(twin.robot))
+    np.testing.assert_array_equal(physics_state(faulted), physics_state(twin))

@@ -2,7 +2,8 @@
 slide (Eq. 6).
 
 On Tombatossals move, push and transport are all the transport controller (Table 3); Melfa uses the
-same Cartesian controllers without the wrist sensor (Table 5).
+same Cartesian controllers without the wrist sensor (Table 5), its place reading the support from
+the arm's servos (:class:`ProprioPlace`).
 """
 
 from __future__ import annotations
@@ -12,8 +13,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mp_gym.controllers.base import BlockWatch, Controller, ForceWatch, hand_rotation
-from mp_gym.vocabulary import Movement
+from mp_gym.controllers.base import (
+    ArmEffortWatch,
+    BlockWatch,
+    Controller,
+    ForceWatch,
+    hand_rotation,
+)
+from mp_gym.vocabulary import Movement, Preshape
 
 
 @dataclass(frozen=True)
@@ -99,7 +106,7 @@ class Transport(Controller):
                 self.give_up(f"target {np.round(point, 3).tolist()} is unreachable {what}".strip())
                 return
         if self.hand_shape is not None:
-            self.robot.hand.preshape(self.hand_shape.value)
+            self.robot.hand.preshape(self.hand_shape)
         self.force.reset()
         self.block.reset()
         self.phase = "transport"
@@ -215,20 +222,73 @@ class Place(Transport):
             if self.completed:  # over the target: now Eq. 4
                 self.completed = False
                 self.phase = "descend"
-                self.force.reset()
-                self.block.reset()
+                self._begin_descent()
             return
-        if self.force.available:
-            contact = self.force.force() >= self.contact_force
-        else:
-            contact = self.block.blocked(self.descent_speed)
-        if contact:
-            self.finish()
+        if self._touched():
+            self._stop_on_support()
             return
         if self.robot.arm.tcp_pose()[0][2] < self._floor:
             self.give_up("no contact with a support below the place position")
             return
         self.move_along(self._down, self.descent_speed)
+
+    # -- how the descent senses the support (Melfa's place reads it otherwise) ----------------
+
+    def _begin_descent(self) -> None:
+        """Tare the contact sensing where the descent begins."""
+        self.force.reset()
+        self.block.reset()
+
+    def _touched(self) -> bool:
+        """Whether the descent has met the support: the wrist force, else the arm blocked."""
+        if self.force.available:
+            return self.force.force() >= self.contact_force
+        return self.block.blocked(self.descent_speed)
+
+    def _stop_on_support(self) -> None:
+        self.finish()
+
+
+class ProprioPlace(Place):
+    """Eq. 4 without a wrist F/T (Melfa): over the target, then v = -z at constant speed while
+    the support's push, estimated from the arm's servo efforts (:class:`ArmEffortWatch`), stays
+    below the state's contact force threshold; a blocked descent counts as contact too.
+
+    On contact the servo targets are brought back to the measured joints, so the arm stops
+    pressing the object on the support before the release opens the jaws (position servos
+    otherwise keep the force of their lead). Measured on the can (Melfa's 200 N grip): the old
+    stop on a blocked descent pressed the can 1.7 s with over 200 N, the can slid 2 cm up the
+    pads and the arm drifted 2 cm sideways, then the release knocked it over (3 / 10 seeds).
+    """
+
+    def __init__(
+        self, robot, waypoints, movement=Movement.GUARDED, *, ignore_time=0.15, **kwargs
+    ) -> None:
+        super().__init__(robot, waypoints, movement, **kwargs)
+        self.effort = ArmEffortWatch(robot)
+        self.ignore_time = ignore_time
+        self._ticks = 0
+        self._over = 0
+
+    def _begin_descent(self) -> None:
+        super()._begin_descent()
+        self.effort.reset()
+        self._ticks = self._over = 0
+
+    def _touched(self) -> bool:
+        """The estimated push over the threshold two ticks in a row, or the descent blocked;
+        not read for ``ignore_time`` after the descent begins."""
+        self._ticks += 1
+        if self._ticks * self.robot.control_period > self.ignore_time:
+            push = float(np.dot(self.effort.force(), -self._down))
+            self._over = self._over + 1 if push >= self.contact_force else 0
+            return self._over >= 2 or self.block.blocked(self.descent_speed)
+        return False
+
+    def _stop_on_support(self) -> None:
+        self.phase = "contact"
+        self.robot.arm.reset()  # stop pressing: hold where the arm is
+        self.finish()
 
 
 class Release(Controller):
@@ -318,7 +378,7 @@ class Slide(Controller):
         pos, rot = self.robot.arm.tcp_pose()
         self._rot = hand_rotation(self.approach, None, rot)
         self._start_z = float(pos[2])
-        self.robot.hand.preshape("hook")
+        self.robot.hand.preshape(Preshape.HOOK)
         self.force.reset()
         self.phase = "descend"
 

@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 
 from mp_gym.controllers.base import ArmEffortWatch
-from mp_gym.controllers.grasp import _GraspBase
+from mp_gym.controllers.grasp import GraspBase
 
 
-class ParallelGrasp(_GraspBase):
+class ParallelGrasp(GraspBase):
     """Table 5 (Melfa): move forward until contact, close the jaws, force adaptation. Success
     when the jaws have settled on the object with the adapted grip.
 

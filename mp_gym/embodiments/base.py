@@ -9,9 +9,10 @@ primitive parameters arrive per state. Without a robot it can still translate, w
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from functools import cached_property
 from types import MappingProxyType
 
-from mp_gym.controllers.grasp import GraspDetector
+from mp_gym.controllers.detector import GraspDetector
 from mp_gym.controllers.motion import Obstacle
 from mp_gym.errors import TranslationError
 from mp_gym.execution import Condition, Controller
@@ -41,7 +42,8 @@ class BaseFactory:
     """A factory as a table (the paper's Table 3 / Table 5).
 
     Subclasses set ``embodiment``, ``sides`` (fingers on each side of the opposition, for the
-    grasp detector), ``requires`` (capabilities a primitive needs) and fill :meth:`table`.
+    grasp detector), ``requires`` (capabilities a primitive needs) and fill the table in
+    :meth:`_build_table`.
     """
 
     embodiment = ""
@@ -58,17 +60,22 @@ class BaseFactory:
 
     # -- the table -------------------------------------------------------------------------------
 
-    def table(self) -> dict[Primitive, tuple[str, Builder]]:
-        """Primitive -> (controller name, builder)."""
+    @cached_property
+    def table(self) -> Mapping[Primitive, tuple[str, Builder]]:
+        """Primitive -> (controller name, builder), built once, on first use: after a subclass's
+        ``__init__`` has set its options. The builders read ``self.robot`` when called."""
+        return MappingProxyType(self._build_table())
+
+    def _build_table(self) -> dict[Primitive, tuple[str, Builder]]:
         raise NotImplementedError
 
     def supported(self) -> frozenset[Primitive]:
         return frozenset(
-            p for p in self.table() if self.requires.get(p, "") in self.capabilities | {""}
+            p for p in self.table if self.requires.get(p, "") in self.capabilities | {""}
         )
 
     def controller(self, state: BoundState) -> tuple[str, Callable[[], Controller]]:
-        table = self.table()
+        table = self.table
         if state.primitive not in table:
             raise TranslationError(
                 f"state '{state.name}': {self.embodiment} has no controller for "
@@ -204,11 +211,13 @@ def build_slide(robot, state: BoundState):
     return Slide(robot, p["path"][-1], **kwargs)
 
 
-def grasp_kwargs(state: BoundState, default_preshape: str) -> dict:
+def grasp_kwargs(state: BoundState, default_preshape: Preshape) -> dict:
+    """Keyword arguments every grasp controller takes; the embodiment's own preshape where the
+    state names none."""
     p = state.params
     shape = p.get("hand_shape")
     return {
-        "preshape": shape.value if shape is not None else default_preshape,
+        "preshape": shape if shape is not None else default_preshape,
         "pregrasp_size": p.get("pregrasp_size"),
         "grip_force": p.get("grip_force"),
     }

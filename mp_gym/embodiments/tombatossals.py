@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 from types import MappingProxyType
 
-from mp_gym.controllers.grasp import NaiveGrasp, RobustGrasp
+from mp_gym.controllers.grasp import NaiveGrasp
+from mp_gym.controllers.robust_grasp import RobustGrasp
 from mp_gym.embodiments.base import (
     BaseFactory,
     build_place,
@@ -65,12 +66,11 @@ SPEC = RobotSpec(
     fingers=(_finger("f1"), _finger("f2"), _finger("thumb")),
     hand_kind="three_finger",
     preshapes={
-        "open": _shape(0.0, 0.0),
-        "parallel": _shape(0.0, 0.0),
-        "pinch": _shape(0.0, 0.0),
-        "cylindrical": _shape(0.0, 0.0),
-        "spherical": _shape(_SPREAD_SPHERICAL, 0.0),
-        "hook": _shape(0.0, _HOOK),
+        Preshape.OPEN: _shape(0.0, 0.0),
+        Preshape.PARALLEL: _shape(0.0, 0.0),
+        Preshape.CYLINDRICAL: _shape(0.0, 0.0),
+        Preshape.SPHERICAL: _shape(_SPREAD_SPHERICAL, 0.0),
+        Preshape.HOOK: _shape(0.0, _HOOK),
     },
     depth_camera="head_depth",
     capabilities=frozenset({"wrist_ft", "tactile", "depth_camera", "slide", "three_finger"}),
@@ -103,7 +103,7 @@ class Factory(BaseFactory):
             raise ParameterError(choices(grasp_controller, ["robust", "naive"], "grasp controller"))
         self.grasp_controller = grasp_controller
 
-    def table(self):
+    def _build_table(self):
         transport = lambda kind: lambda s: build_transport(self.robot, s, kind)  # noqa: E731
         grasp = "robust_grasp" if self.grasp_controller == "robust" else "naive_grasp"
         return {
@@ -116,7 +116,8 @@ class Factory(BaseFactory):
             Primitive.TRANSPORT: ("transport", transport("transport")),
             Primitive.PLACE: ("place", lambda s: build_place(self.robot, s)),
             Primitive.SLIDE: ("slide", lambda s: build_slide(self.robot, s)),
-            Primitive.GRASP: (grasp, self._grasp),
+            # late-bound: a ``_grasp`` wrapped once the table is built (the grasp tests do) is used
+            Primitive.GRASP: (grasp, lambda s: self._grasp(s)),
             Primitive.RELEASE: ("release", lambda s: build_release(self.robot, s)),
         }
 
@@ -126,7 +127,7 @@ class Factory(BaseFactory):
         return super().default_timeout(state)
 
     def _grasp(self, state):
-        kwargs = grasp_kwargs(state, default_preshape="cylindrical")
+        kwargs = grasp_kwargs(state, Preshape.CYLINDRICAL)
         if self.grasp_controller == "naive":
             return NaiveGrasp(self.robot, **kwargs)
         timeout = state.params.get("timeout") or ROBUST_GRASP_TIMEOUT

@@ -26,8 +26,9 @@ import numpy as np
 
 from mp_gym.errors import ParameterError, choices
 from mp_gym.robot.arm import as_index, name_id
+from mp_gym.robot.sensors import ReadFilters
 from mp_gym.robot.spec import RobotSpec
-from mp_gym.vocabulary import PRESHAPE_ALIASES, Preshape
+from mp_gym.vocabulary import PRESHAPE_ALIASES, Preshape, parse_preshape
 
 
 def _view(array: np.ndarray, index) -> np.ndarray | None:
@@ -106,7 +107,7 @@ class Hand:
         hi[~limited] = model.jnt_range[jnt[~limited], 1]
         self._lo, self._hi = lo, hi
 
-        open_shape = spec.preshapes.get("open", {})
+        open_shape = spec.preshapes.get(Preshape.OPEN, {})
         self._open = np.array([open_shape.get(n, lo[i]) for i, n in enumerate(names)], dtype=float)
         far_hi = np.abs(hi - self._open) >= np.abs(self._open - lo)
         self._closed = np.where(far_hi, hi, lo)
@@ -196,6 +197,8 @@ class Hand:
         #: how many times the hand was commanded open, preshaped or reset: a grasp read as stable
         #: belongs to the closing since the last of these (the grasp detector's ``grasp_lost``)
         self.openings = 0
+        #: filters of the ``finger_forces`` reading, called ``fn(forces)`` (:class:`ReadFilters`)
+        self.read_filters = ReadFilters(("finger_forces",))
         sensor = mujoco.mjtObj.mjOBJ_SENSOR
         self._pad_site_ids = [
             np.array(
@@ -306,20 +309,22 @@ class Hand:
         self.data.ctrl[self._acts] = self._t
 
     @property
-    def preshapes(self) -> tuple[str, ...]:
-        """The preshape names this hand knows."""
+    def preshapes(self) -> tuple[Preshape, ...]:
+        """The preshapes this hand knows."""
         return tuple(self.spec.preshapes)
 
-    def preshape(self, name: str, size: float | None = None) -> None:
-        """Shape the hand for a grasp: ``open``, ``parallel`` (``pinch``), ``cylindrical``,
-        ``spherical``, ``hook`` (and their aliases).
+    def preshape(self, preshape: Preshape | str, size: float | None = None) -> None:
+        """Shape the hand for a grasp: ``open``, ``parallel``, ``cylindrical``, ``spherical``,
+        ``hook``.
 
         Args:
-            name: preshape name; an unknown one raises, listing the valid names.
+            preshape: the preshape; a name (a test's, a script's) is read by the vocabulary
+                (:func:`mp_gym.vocabulary.parse_preshape`, aliases included). One the hand lacks
+                raises, listing the valid names.
             size: pregrasp opening (m) between the opposing pads, clipped to what the hand can do;
                 ``None`` keeps the preshape's own finger positions.
         """
-        shape = self._lookup_preshape(name)
+        shape = self._targets(preshape)
         goal = np.array(self._t)
         for i, n in enumerate(self.actuator_names):
             if n in shape:
@@ -334,17 +339,16 @@ class Hand:
             )
         self._start_ramp(goal, self.open_speed)
 
-    def _lookup_preshape(self, name: str) -> dict[str, float]:
+    def _targets(self, preshape: Preshape | str) -> dict[str, float]:
+        """The actuator targets of ``preshape`` (actuator name -> value)."""
         shapes = self.spec.preshapes
-        if name in shapes:
-            return shapes[name]
-        canonical = PRESHAPE_ALIASES.get(name)
-        if canonical is None and name in {p.value for p in Preshape}:
-            canonical = Preshape(name)
-        if canonical is not None and canonical.value in shapes:
-            return shapes[canonical.value]
-        valid = list(shapes) + [a for a, p in PRESHAPE_ALIASES.items() if p.value in shapes]
-        raise ParameterError(choices(name, valid, f"preshape of {self.spec.name}"))
+        try:
+            return shapes[preshape if isinstance(preshape, Preshape) else parse_preshape(preshape)]
+        except (KeyError, ParameterError):
+            valid = [*shapes, *(a for a, p in PRESHAPE_ALIASES.items() if p in shapes)]
+            raise ParameterError(
+                choices(str(preshape), valid, f"preshape of {self.spec.name}")
+            ) from None
 
     def _start_ramp(self, goal: np.ndarray, rate: float) -> None:
         self._g[:] = np.clip(goal, self._lo, self._hi).tolist()
@@ -484,16 +488,20 @@ class Hand:
             f.name: q[a].copy() for f, a in zip(self.spec.fingers, self._finger_qadr, strict=True)
         }
 
-    def finger_forces(self) -> dict[str, float]:
-        """Total touch reading (N) per finger, noise-free: what the hand's own servo loop sees."""
+    def finger_forces(self, *, filtered: bool = True) -> dict[str, float]:
+        """Total touch reading (N) per finger, noise-free. ``filtered=False``: the reading
+        before :attr:`read_filters`, what the hand's own servo loop sees."""
         force = self._touch_sum @ self._touch()
-        return dict(zip(self._finger_names, force.tolist(), strict=True))
+        out = dict(zip(self._finger_names, force.tolist(), strict=True))
+        if filtered and self.read_filters:
+            out = self.read_filters.apply("finger_forces", out)
+        return out
 
     def in_contact(self) -> dict[str, bool]:
-        """Whether each finger's touch reading passes the contact threshold."""
-        force = self._touch_sum @ self._touch()
+        """Whether each finger's touch reading (:meth:`finger_forces`) passes the contact
+        threshold."""
         thr = self.contact_threshold
-        return {name: f > thr for name, f in zip(self._finger_names, force.tolist(), strict=True)}
+        return {name: f > thr for name, f in self.finger_forces().items()}
 
     def aperture(self) -> float:
         """Current opening (m) between the opposing pads (the last finger against the mean of the
@@ -508,9 +516,9 @@ class Hand:
             for f, sites in zip(self.spec.fingers, self._pad_site_ids, strict=True)
         }
 
-    def aperture_range(self, preshape: str = "open") -> tuple[float, float]:
+    def aperture_range(self, preshape: Preshape | str = Preshape.OPEN) -> tuple[float, float]:
         """Smallest and largest pregrasp opening (m) reachable with ``preshape``."""
-        shape = self._lookup_preshape(preshape)
+        shape = self._targets(preshape)
         values = self._open.copy()
         for i, n in enumerate(self.actuator_names):
             if n in shape:

@@ -10,6 +10,7 @@ being mistaken for progress.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -29,11 +30,13 @@ _WARNING_IDS = np.array(sorted(FAULT_WARNINGS))
 class RobotPlant:
     """Drives a :class:`~mp_gym.robot.robot.Robot` one control period per :meth:`step`."""
 
-    def __init__(self, robot, *, on_step=None) -> None:
+    def __init__(self, robot) -> None:
         self.robot = robot
         self.time = 0.0
         self.physics_steps = 0
-        self.on_step = on_step  # e.g. a fault injector or a recorder, called after each tick
+        #: Hooks that others add and take off again (a fault injector, a benchmark's recorder):
+        #: after every control tick each is called ``hook(plant)``, in the order added.
+        self.step_hooks: list[Callable[[RobotPlant], None]] = []
         self._fault: str | None = None
         self._counts = np.zeros(len(_WARNING_IDS), dtype=np.int64)
         # A live view of every warning counter: comparing its bytes with the last tick's is the
@@ -77,8 +80,8 @@ class RobotPlant:
             # beyond mjMAXVAL, where MuJoCo has already warned BADQACC)
             if self._fault is None and not math.isfinite(self._qacc @ self._qacc):
                 self._fault = "non-finite accelerations"
-        if self.on_step is not None:
-            self.on_step(self)
+        for hook in self.step_hooks:
+            hook(self)
 
     def fault(self) -> str | None:
         return self._fault

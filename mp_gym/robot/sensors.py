@@ -4,10 +4,15 @@ Readings come from MuJoCo sensors (``force`` / ``torque`` at the wrist site, ``t
 site) and, for depth, from ``mujoco.mj_multiRay`` cast from the camera (no OpenGL). Noise from a
 :class:`SensorNoise` is added from one seeded stream per sensor (``noise.ft``, ``noise.tactile``,
 ``noise.depth``: :mod:`mp_gym.seeding`), so reading one sensor never shifts another's noise.
+
+:class:`ReadFilters` is the declared hook through which readings are changed where they are
+produced (sensor faults, :mod:`mp_gym.faults`): the wrench and tactile readings here, the finger
+forces of :class:`~mp_gym.robot.hand.Hand`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 import mujoco
@@ -51,6 +56,54 @@ class SensorNoise:
                 raise ParameterError(f"SensorNoise.{name} must be a non-negative number, got {v}")
 
 
+class ReadFilters:
+    """The read filters of one robot part, by channel (a reading the part produces).
+
+    A filter of a channel is called ``fn(reading, *context)`` with the reading as the part
+    produced it (its own noise included; the context is the channel's, e.g. the wrench's frame)
+    and returns the reading handed out instead. Several filters of a channel run in the order
+    they were added, each on the last one's result. With none installed nothing is called and a
+    reading is exactly the produced one.
+
+    Args:
+        channels: the channels the part filters.
+    """
+
+    __slots__ = ("_by_channel", "_count")
+
+    def __init__(self, channels: Iterable[str]) -> None:
+        self._by_channel: dict[str, list[Callable]] = {channel: [] for channel in channels}
+        self._count = 0  # filters installed over all channels: the readings' cheap test
+
+    def _of(self, channel: str) -> list[Callable]:
+        if channel not in self._by_channel:
+            raise ParameterError(choices(channel, list(self._by_channel), "read channel"))
+        return self._by_channel[channel]
+
+    def add(self, channel: str, fn: Callable) -> None:
+        """Filter ``channel``'s readings through ``fn`` (after the filters already there)."""
+        self._of(channel).append(fn)
+        self._count += 1
+
+    def remove(self, channel: str, fn: Callable) -> None:
+        """Take ``fn`` off ``channel`` (a ``ValueError`` if it is not there)."""
+        self._of(channel).remove(fn)
+        self._count -= 1
+
+    def installed(self, channel: str) -> tuple[Callable, ...]:
+        """``channel``'s filters, in the order they run."""
+        return tuple(self._of(channel))
+
+    def __bool__(self) -> bool:
+        return self._count > 0
+
+    def apply(self, channel: str, reading, *context):
+        """``reading`` through ``channel``'s filters."""
+        for fn in self._by_channel[channel]:
+            reading = fn(reading, *context)
+        return reading
+
+
 #: geom groups a depth ray sees: 0, 1 and 3 (collision); not 2 (visual-only decoration), 4, 5
 DEPTH_GEOM_GROUPS = np.array([1, 1, 0, 1, 0, 0], dtype=np.uint8)
 
@@ -66,6 +119,10 @@ class Sensors:
             ``Generator``, whose seed sequence is used and which is never drawn from).
         depth_range: (near, far) range (m) of the depth camera; outside it a pixel reads 0.
         period: seconds between two noise samples (one reading per control tick).
+
+    Attributes:
+        read_filters: filters of the ``wrench`` (called ``fn(wrench, frame)``) and the
+            ``tactile_raw`` readings (``fn(readings)``; :meth:`tactile` sums the filtered ones).
     """
 
     def __init__(
@@ -88,6 +145,7 @@ class Sensors:
         #: The noise generators (see :data:`NOISE_STREAMS`); they travel with a pickled env.
         self.streams: dict[str, np.random.Generator] = {}
         self.reseed(rng)
+        self.read_filters = ReadFilters(("wrench", "tactile_raw"))
         sensor = mujoco.mjtObj.mjOBJ_SENSOR
         self._tcp = name_id(model, mujoco.mjtObj.mjOBJ_SITE, spec.tcp_site)
         self._has_ft = spec.force_sensor is not None and spec.torque_sensor is not None
@@ -189,14 +247,21 @@ class Sensors:
     def has_wrench(self) -> bool:
         return self._has_ft
 
-    def wrench(self, frame: str = "hand") -> np.ndarray:
+    def wrench(self, frame: str = "hand", *, filtered: bool = True) -> np.ndarray:
         """External wrench (6,) on the hand: force (N) then torque (Nm) about the tcp.
 
         The F/T reading with the hand's own (static) weight removed, as a gravity-compensated JR3
         reports it: holding a mass m pointing down reads ``+m g`` along the tcp z axis; pushing
         the fingertips onto a surface reads negative z. ``frame``: ``"hand"`` (tcp axes) or
         ``"world"`` (world axes, still about the tcp). Zeros if the robot has no F/T sensor.
+        ``filtered=False``: the reading before :attr:`read_filters`.
         """
+        out = self._measured_wrench(frame)
+        if filtered and self.read_filters:
+            out = self.read_filters.apply("wrench", out, frame)
+        return out
+
+    def _measured_wrench(self, frame: str) -> np.ndarray:
         if frame not in ("hand", "world"):
             raise ParameterError(choices(frame, ["hand", "world"], "wrench frame"))
         if not self._has_ft:
@@ -232,8 +297,9 @@ class Sensors:
 
     # -- tactile ----------------------------------------------------------------------------------
 
-    def tactile_raw(self) -> dict[str, np.ndarray]:
-        """Each finger's touch readings (N), one per pad site in the spec's order, with noise."""
+    def tactile_raw(self, *, filtered: bool = True) -> dict[str, np.ndarray]:
+        """Each finger's touch readings (N), one per pad site in the spec's order, with noise.
+        ``filtered=False``: the readings before :attr:`read_filters`."""
         sd = self.data.sensordata
         out = {}
         std = self.noise.tactile_std
@@ -246,6 +312,8 @@ class Sensors:
                 np.maximum(r, 0.0, out=r)
             start += r.size
             out[f.name] = r
+        if filtered and self.read_filters:
+            out = self.read_filters.apply("tactile_raw", out)
         return out
 
     def tactile(self) -> dict[str, tuple[float, np.ndarray]]:

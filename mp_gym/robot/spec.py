@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from mp_gym.vocabulary import Preshape
+
 #: Seconds per control tick: the Cartesian controllers run at this period over the joint servos,
 #: which MuJoCo runs at every physics step. The one default for robots, sessions and envs.
 CONTROL_PERIOD = 0.04
@@ -47,7 +49,8 @@ class RobotSpec:
         fingers: the hand's fingers.
         hand_kind: ``"three_finger"`` (stop-on-contact per finger) or ``"parallel_jaw"``
             (one servo whose target lies past the closed stop so the grip force saturates).
-        preshapes: abstract preshape name -> hand actuator targets (actuator name -> value).
+        preshapes: abstract preshape -> hand actuator targets (actuator name -> value); an
+            alias (``pinch``) was resolved to its preshape by the vocabulary before it gets here.
         depth_camera: name of the depth camera, ``None`` where absent.
         capabilities: what the factories may rely on (``wrist_ft``, ``tactile``, ``depth_camera``,
             ``slide``, ...).
@@ -64,7 +67,7 @@ class RobotSpec:
     torque_sensor: str | None
     fingers: tuple[FingerSpec, ...]
     hand_kind: str
-    preshapes: dict[str, dict[str, float]] = field(default_factory=dict)
+    preshapes: dict[Preshape, dict[str, float]] = field(default_factory=dict)
     depth_camera: str | None = None
     capabilities: frozenset[str] = frozenset()
     home_key: str = "home"
