@@ -16,7 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from mp_gym import embodiments
 from mp_gym.asm import ASM, load_asm
+from mp_gym.envs.scenes import SCENES, scene_session
 from mp_gym.errors import (
     ASMError,
     BindingError,
@@ -31,7 +33,7 @@ from mp_gym.translation import translate
 
 def world_of(asm: ASM, rng: np.random.Generator | None, pose_noise: float):
     """Objects and obstacles of the ASM's environment for :func:`make_session`."""
-    from mp_gym.world import ObjectPlacement, PrimitiveObject, available_objects
+    from mp_gym.world import ObjectPlacement, PrimitiveObject, available_objects  # MuJoCo
 
     library = set(available_objects())
     objects, primitives = [], []
@@ -94,7 +96,6 @@ def run_asm(
     ``faults``: a level (``"easy"``, ``"medium"``, ``"hard"``, ...) or faults of
     :mod:`mp_gym.faults` to inject, drawn from the run's seeded generator.
     """
-    from mp_gym import embodiments
     from mp_gym.session import make_session  # MuJoCo is imported when a run starts, not before
 
     name = Path(source).stem if not isinstance(source, ASM) else source.name
@@ -102,11 +103,8 @@ def run_asm(
         asm = source if isinstance(source, ASM) else load_asm(source)
         name = asm.name
         embodiments.check_translatable(asm, embodiment, bindings)  # before anything is compiled
-        if scene is not None:
-            from mp_gym.envs.scenes import SCENES
-
-            if scene not in SCENES:
-                raise UnknownNameError(choices(scene, list(SCENES), "scene"))
+        if scene is not None and scene not in SCENES:
+            raise UnknownNameError(choices(scene, list(SCENES), "scene"))
         if faults is not None:
             from mp_gym.faults import FaultInjector, spawn_rng
 
@@ -115,8 +113,6 @@ def run_asm(
         return _error_trace(name, embodiment, _error_kind(exc), exc)
     rng = np.random.default_rng(seed) if seed is not None else None
     if scene is not None:
-        from mp_gym.envs.scenes import scene_session
-
         session = scene_session(scene, embodiment, seed=seed, factory_options=factory_options)
     else:
         objects, primitives = world_of(asm, rng, pose_noise)

@@ -8,7 +8,7 @@ every reset moves the free objects by a further ~0.1 mm: a nearby trajectory of 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import mujoco
@@ -40,25 +40,34 @@ class Session:
         """A new factory of this embodiment for this robot."""
         return embodiments.module(self.embodiment).Factory(self.robot, **self.factory_options)
 
-    def home(
-        self,
-        arrange: Callable[[], None] | None = None,
-        perturb_rng: np.random.Generator | None = None,
-    ) -> None:
-        """Back to the home keyframe, then ``arrange()`` (a task writes its objects' poses), the
-        ``MPGYM_PERTURB`` jitter drawn from ``perturb_rng``, and the derived quantities."""
+    def go_home(self) -> None:
+        """Back to the home keyframe: the robot home, the objects as compiled, the clock at 0.
+        A reset then writes the task's poses and ends with :meth:`finish_reset`."""
         go_home(self.model, self.data, self.robot.spec.home_key)
-        if arrange is not None:
-            arrange()
-        if perturb_rng is not None:
-            perturb_objects(self.data, self.info, perturb_rng)
-        mujoco.mj_forward(self.model, self.data)
+
+    def finish_reset(self, perturb_rng: np.random.Generator | None = None) -> None:
+        """End a reset: the ``MPGYM_PERTURB`` jitter drawn from ``perturb_rng`` (None: none),
+        then the derived quantities (``mj_forward``)."""
+        finish_reset(self.model, self.data, self.info, perturb_rng)
 
 
 def go_home(model: mujoco.MjModel, data: mujoco.MjData, home_key: str) -> None:
     """Reset ``data`` to keyframe ``home_key`` (the robot home, the objects as compiled)."""
     key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, home_key)
     mujoco.mj_resetDataKeyframe(model, data, key)
+
+
+def finish_reset(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    info: WorldInfo,
+    perturb_rng: np.random.Generator | None,
+) -> None:
+    """The end of every reset: the ``MPGYM_PERTURB`` jitter of the free objects (when
+    ``perturb_rng`` is given), then ``mj_forward``."""
+    if perturb_rng is not None:
+        perturb_objects(data, info, perturb_rng)
+    mujoco.mj_forward(model, data)
 
 
 def make_session(
@@ -87,9 +96,9 @@ def make_session(
     go_home(model, data, spec.home_key)
     seq = seed_sequence(seed)
     n = perturbation()
-    if n is not None:
-        perturb_objects(data, info, stream(seq, "perturb.pose", perturb=n))
-    mujoco.mj_forward(model, data)
+    finish_reset(
+        model, data, info, stream(seq, "perturb.pose", perturb=n) if n is not None else None
+    )
     robot = Robot(
         model,
         data,
@@ -111,4 +120,4 @@ def perturb_objects(data: mujoco.MjData, info: WorldInfo, rng: np.random.Generat
         info.set_object_pose(data, name, *jitter_pose(pos, quat, rng))
 
 
-__all__ = ["Session", "go_home", "make_session", "perturb_objects"]
+__all__ = ["Session", "finish_reset", "go_home", "make_session", "perturb_objects"]

@@ -229,9 +229,12 @@ class PrimitiveEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        self._reseed(seed)
-        jitter = self._streams["perturb.pose"] if self._perturb is not None else None
-        self.session.home(arrange=self._sample_task, perturb_rng=jitter)
+        self.session.go_home()
+        self._reseed(seed)  # after the clock is back at 0: the noise timeline starts there
+        self._sample_task()
+        self.session.finish_reset(
+            self._streams["perturb.pose"] if self._perturb is not None else None
+        )
         self.robot.reset()
         self.plant.reset()
         self.factory.detector.reset()
