@@ -91,17 +91,18 @@ def _go(destination: str, event: Event, *conditions) -> FsmTransition:
     return FsmTransition(destination, (event,), (tuple(conditions),))
 
 
+def _machine(name: str, *states: FsmState) -> FSM:
+    """An FSM of ``states``, starting at the first."""
+    return FSM(name, "clock", {state.name: state for state in states}, states[0].name)
+
+
 def test_a_tick_is_controller_then_plant_then_transitions_and_the_trace_says_so():
     plant = ClockPlant()
-    fsm = FSM(
+    fsm = _machine(
         "two",
-        "clock",
-        {
-            "a": _state("a", plant, 3, [_go("b", Event.SUCCESS, completed)]),
-            "b": _state("b", plant, 2, [_go("done", Event.SUCCESS, completed)]),
-            "done": _terminal("done", "success"),
-        },
-        "a",
+        _state("a", plant, 3, [_go("b", Event.SUCCESS, completed)]),
+        _state("b", plant, 2, [_go("done", Event.SUCCESS, completed)]),
+        _terminal("done", "success"),
     )
     trace = run_fsm(fsm, plant)
     assert trace.outcome == "success" and trace.final_state == "done"
@@ -117,34 +118,26 @@ def test_a_tick_is_controller_then_plant_then_transitions_and_the_trace_says_so(
 
 def test_the_first_transition_in_document_order_wins():
     plant = ClockPlant()
-    fsm = FSM(
+    fsm = _machine(
         "order",
-        "clock",
-        {
-            "a": _state(
-                "a",
-                plant,
-                1,
-                [_go("first", Event.SUCCESS, completed), _go("second", Event.SUCCESS, completed)],
-            ),
-            "first": _terminal("first", "success"),
-            "second": _terminal("second", "failure"),
-        },
-        "a",
+        _state(
+            "a",
+            plant,
+            1,
+            [_go("first", Event.SUCCESS, completed), _go("second", Event.SUCCESS, completed)],
+        ),
+        _terminal("first", "success"),
+        _terminal("second", "failure"),
     )
     assert run_fsm(fsm, plant).final_state == "first"
 
 
 def test_a_controller_that_ends_with_no_transition_holding_fails_the_run_with_a_reason():
     plant = ClockPlant()
-    fsm = FSM(
+    fsm = _machine(
         "stuck",
-        "clock",
-        {
-            "a": _state("a", plant, 2, [_go("done", Event.SUCCESS, never)]),
-            "done": _terminal("done", "success"),
-        },
-        "a",
+        _state("a", plant, 2, [_go("done", Event.SUCCESS, never)]),
+        _terminal("done", "success"),
     )
     trace = run_fsm(fsm, plant)
     assert trace.outcome == "failure" and trace.final_state == "a"
@@ -153,24 +146,20 @@ def test_a_controller_that_ends_with_no_transition_holding_fails_the_run_with_a_
 
 def test_a_timeout_transition_fires_once_the_state_budget_is_spent():
     plant = ClockPlant()
-    fsm = FSM(
+    fsm = _machine(
         "slow",
-        "clock",
-        {
-            "a": _state(
-                "a",
-                plant,
-                1000,
-                [
-                    _go("done", Event.SUCCESS, completed),
-                    _go("fail_end", Event.TIMEOUT, over_budget),
-                ],
-                timeout=0.2,
-            ),
-            "done": _terminal("done", "success"),
-            "fail_end": _terminal("fail_end", "failure"),
-        },
-        "a",
+        _state(
+            "a",
+            plant,
+            1000,
+            [
+                _go("done", Event.SUCCESS, completed),
+                _go("fail_end", Event.TIMEOUT, over_budget),
+            ],
+            timeout=0.2,
+        ),
+        _terminal("done", "success"),
+        _terminal("fail_end", "failure"),
     )
     trace = run_fsm(fsm, plant)
     assert trace.outcome == "failure" and trace.steps[0].event == "timeout"
@@ -179,14 +168,10 @@ def test_a_timeout_transition_fires_once_the_state_budget_is_spent():
 
 def test_a_hardware_failure_records_the_plants_fault():
     plant = ClockPlant(fault="joint 3 diverged")
-    fsm = FSM(
+    fsm = _machine(
         "broken",
-        "clock",
-        {
-            "a": _state("a", plant, 1, [_go("fail_end", Event.HARDWARE_FAILURE, lambda c: True)]),
-            "fail_end": _terminal("fail_end", "failure"),
-        },
-        "a",
+        _state("a", plant, 1, [_go("fail_end", Event.HARDWARE_FAILURE, lambda c: True)]),
+        _terminal("fail_end", "failure"),
     )
     trace = run_fsm(fsm, plant)
     assert trace.steps[0].event == "hardware_failure"
@@ -196,28 +181,20 @@ def test_a_hardware_failure_records_the_plants_fault():
 def test_probes_record_every_event_that_held_at_the_end_of_a_state():
     plant = ClockPlant()
     probes = ((Event.SUCCESS, (completed,)), (Event.GRASP_LOST, (never,)))
-    fsm = FSM(
+    fsm = _machine(
         "probed",
-        "clock",
-        {
-            "a": _state("a", plant, 1, [_go("done", Event.SUCCESS, completed)], probes=probes),
-            "done": _terminal("done", "success"),
-        },
-        "a",
+        _state("a", plant, 1, [_go("done", Event.SUCCESS, completed)], probes=probes),
+        _terminal("done", "success"),
     )
     assert run_fsm(fsm, plant).steps[0].events == ["success"]
 
 
 def test_a_looping_machine_ends_as_a_failure_when_its_visits_are_spent_and_says_why():
     plant = ClockPlant()
-    fsm = FSM(
+    fsm = _machine(
         "loop",
-        "clock",
-        {
-            "a": _state("a", plant, 1, [_go("b", Event.SUCCESS, completed)]),
-            "b": _state("b", plant, 1, [_go("a", Event.SUCCESS, completed)]),
-        },
-        "a",
+        _state("a", plant, 1, [_go("b", Event.SUCCESS, completed)]),
+        _state("b", plant, 1, [_go("a", Event.SUCCESS, completed)]),
     )
     trace = run_fsm(fsm, plant, budget=Budget(max_visits=7))
     assert trace.outcome == "failure" and len(trace.steps) == 7
@@ -226,13 +203,9 @@ def test_a_looping_machine_ends_as_a_failure_when_its_visits_are_spent_and_says_
 
 def test_simulated_time_budget_stops_a_loop_between_states():
     plant = ClockPlant()
-    fsm = FSM(
+    fsm = _machine(
         "loop",
-        "clock",
-        {
-            "a": _state("a", plant, 5, [_go("a", Event.SUCCESS, completed)]),
-        },
-        "a",
+        _state("a", plant, 5, [_go("a", Event.SUCCESS, completed)]),
     )
     trace = run_fsm(fsm, plant, budget=Budget(max_visits=1000, max_sim_time=1.0))
     assert trace.outcome == "failure"
