@@ -174,6 +174,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
             argv += [flag, str(value)]
     if args.quiet:
         argv.append("--quiet")
+    walls: dict[str, dict] = {}
     for name in targets:
         summary, files = run_experiment(
             name,
@@ -190,11 +191,46 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         for path in files:
             print(f"wrote {path}")
         provenance = summary["provenance"]
+        walls[name] = {
+            "wall_s": provenance["wall_s"],
+            "workers": provenance["workers"],
+            "headline": summary.get("headline", ""),
+        }
         print(
             f"{name}: {summary.get('headline', '')} ({provenance['wall_s']} s wall, "
             f"{provenance['workers']} workers)"
         )
+    if args.name == "all":
+        _sec5(walls, args, shlex.join(argv))
     return EXIT_OK
+
+
+def _sec5(walls: dict[str, dict], args: argparse.Namespace, command: str) -> None:
+    """The whole of Sec. 5: its total wall time, printed and (with ``--out``) in ``sec5.json``."""
+    import json
+    from pathlib import Path
+
+    from mp_gym.experiments import seed_list
+    from mp_gym.provenance import provenance
+
+    total = round(sum(w["wall_s"] for w in walls.values()), 2)
+    print(f"Sec. 5: {total} s wall in all")
+    if args.out is None:
+        return
+    seeds = args.seeds if args.seeds is not None else [args.seed if args.seed is not None else 0]
+    document = {
+        "experiments": walls,
+        "total_wall_s": total,
+        "provenance": provenance(
+            seeds=seed_list(seeds),
+            workers=max(w["workers"] for w in walls.values()),
+            wall_s=total,
+            command=command,
+        ),
+    }
+    path = Path(args.out) / "sec5.json"
+    path.write_text(json.dumps(document, indent=2) + "\n")
+    print(f"wrote {path}")
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:

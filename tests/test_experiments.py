@@ -333,3 +333,21 @@ def test_cli_all_checks_out_for_every_experiment_first(canned, tmp_path, capsys)
     assert main(["experiment", "all", "--trials", "1", "--out", str(out), "--quiet"]) == 2
     assert canned == []
     assert "cross_embodiment.json" in capsys.readouterr().err
+
+
+def test_cli_all_prints_the_total_and_writes_sec5(canned, tmp_path, capsys):
+    out = tmp_path / "r"
+    assert main(["experiment", "all", "--trials", "1", "--out", str(out), "--quiet"]) == 0
+    sec5 = json.loads((out / "sec5.json").read_text())
+    parts = {
+        name: json.loads((out / f"{name.replace('-', '_')}.json").read_text())
+        for name in ("grasp-robustness", "box-empty", "cross-embodiment")
+    }
+    assert set(sec5["experiments"]) == set(parts)
+    for name, doc in parts.items():
+        assert sec5["experiments"][name]["wall_s"] == doc["provenance"]["wall_s"]
+    total = sum(doc["provenance"]["wall_s"] for doc in parts.values())
+    assert sec5["total_wall_s"] == pytest.approx(total, abs=0.011)
+    assert sec5["provenance"]["command"].startswith("mp-gym experiment all")
+    assert sec5["provenance"]["wall_s"] == sec5["total_wall_s"]
+    assert f"Sec. 5: {sec5['total_wall_s']} s wall in all" in capsys.readouterr().out
