@@ -87,6 +87,7 @@ MAY_IMPORT = {
         "errors",
         "experiments",
         "paths",
+        "provenance",
         "recording",
         "rollout",
         "vocabulary",
