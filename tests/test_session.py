@@ -14,7 +14,9 @@ from mp_gym.world import ObjectPlacement
 
 @pytest.fixture(scope="module")
 def session():
-    return make_session("melfa", objects=[ObjectPlacement("can", (0.05, 0.0))], seed=0)
+    with pytest.MonkeyPatch.context() as patch:  # MPGYM_PERTURB would move the can off its pose
+        patch.delenv("MPGYM_PERTURB", raising=False)
+        return make_session("melfa", objects=[ObjectPlacement("can", (0.05, 0.0))], seed=0)
 
 
 def _home_qpos(session) -> np.ndarray:
