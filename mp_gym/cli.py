@@ -245,6 +245,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Manipulation primitives: check and run abstract state machines (ASMs) on "
         "simulated embodiments.",
     )
+    from mp_gym import __version__
+
+    parser.add_argument("--version", action="version", version=f"mp-gym {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     check = sub.add_parser("check", help="validate an ASM file (and its translation)")

@@ -75,3 +75,15 @@ def test_run_exit_codes_and_json_error_kinds(tmp_path, capsys):
     assert main(["run", grasp, "--embodiment", "tombatossals", "--json"]) == 0
     trace = json.loads(capsys.readouterr().out)
     assert trace["outcome"] == "success" and trace["steps"][2]["controller"].endswith("grasp")
+
+
+def test_version_is_the_installed_distributions(capsys):
+    from importlib.metadata import version
+
+    import mp_gym
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["--version"])
+    assert exit_.value.code == 0
+    assert capsys.readouterr().out.strip() == f"mp-gym {mp_gym.__version__}"
+    assert mp_gym.__version__ == version("mp-gym")  # pyproject.toml and the package agree
