@@ -114,7 +114,6 @@ class PrimitiveEnv(gym.Env):
         self.world = self.session.info
         self.factory = self.session.factory()
         self._supported = self.factory.supported()
-        self._initial_state = None  # the home keyframe, captured after the first reset
         self.action_space = primitive_action_space()
         self.observation_space = self._observation_space()
         self._last_event: Event | None = None
