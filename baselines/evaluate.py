@@ -8,8 +8,9 @@ Episode ``i`` of every policy starts from ``reset(seed=SEED + i)``, so the three
 object poses. The trained policy acts deterministically (``--stochastic`` samples instead) through
 the same wrappers and the saved VecNormalize statistics as in training; the random policy samples
 the Dict action space uniformly with the primitive drawn among the unmasked ones; the scripted
-planner is :func:`planners.planner_for`. Success is the task's ``is_success`` (BoxEmpty: the box
-emptied within the step limit); ``mean_removed`` counts objects out of the box at the end.
+planner is :func:`planners.planner_for`. Success is the task's ``is_success`` (BoxEmpty: every
+object rests in the tray within the step limit); ``mean_removed`` counts objects out of the box at
+the end.
 
 ``--results`` merges the run (settings from ``run.json``, the learning curve binned from
 ``episodes.csv``, the evaluation) into the JSON file, replacing an entry with the same env, algo

@@ -99,6 +99,7 @@ class VisionBoxPlanner:
         self.queue: list[tuple[dict | str, str | None]] = []
         self.decide: str | None = None
         self.approach = None
+        self.placed = 0  # objects carried to the tray: each goes to the next place
 
     def act(self, env, obs, info) -> dict:
         from mp_gym.strategies import (
@@ -111,6 +112,7 @@ class VisionBoxPlanner:
             lifted_by,
             reach_and_grasp,
             slide_steps,
+            tray_places,
         )
 
         u = env.unwrapped
@@ -120,7 +122,11 @@ class VisionBoxPlanner:
             held = grasped_by(env, info)
             self.queue = [(lift(*a.position[:2], a.yaw), "lift")] if held else release
         elif self.decide == "lift":  # ``info`` is the lift's
-            carry = [(d, None) for d in deliver(a.yaw)] if lifted_by(info) else []
+            carry = []
+            if lifted_by(info):
+                places = tray_places(u.world.tray)
+                carry = [(d, None) for d in deliver(a.yaw, places[self.placed % len(places)])]
+                self.placed += 1
             self.queue = carry + release
         self.decide = None
         if self.queue:

@@ -68,28 +68,26 @@ def code_hash() -> str:
 
 
 class TaskOutcome(gym.Wrapper):
-    """Adds ``info["is_success"]`` and ``info["removed"]`` uniformly across the tasks.
+    """Adds ``info["removed"]`` uniformly across the tasks (``is_success`` is each task's own).
 
-    GraspRobustness and PushPick report ``is_success`` themselves; BoxEmpty succeeds when the box
-    is empty (its termination), and ``removed`` counts the objects no longer in the box.
+    BoxEmpty's ``removed`` counts the objects no longer in the box; elsewhere it is 1 on success.
     """
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
         self._start = info.get("in_box")
-        return obs, self._add(info, False)
+        return obs, self._add(info)
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
-        return obs, reward, terminated, truncated, self._add(info, terminated)
+        return obs, reward, terminated, truncated, self._add(info)
 
-    def _add(self, info, terminated):
+    def _add(self, info):
         info = dict(info)
+        info["is_success"] = bool(info.get("is_success", False))
         if "in_box" in info:
-            info["is_success"] = bool(terminated and info["in_box"] == 0)
             info["removed"] = int(self._start - info["in_box"])
         else:
-            info["is_success"] = bool(info.get("is_success", False))
             info["removed"] = int(info["is_success"])
         return info
 

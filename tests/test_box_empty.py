@@ -1,6 +1,7 @@
 """Box emptying (Sec. 5.2) in the BoxEmpty env: a short run of the experiment returns its JSON
-schema, and the objects' contacts hold up to the hand's presses. The strategies' tests are in
-tests/test_strategies.py, the segmentation's in tests/test_perception.py."""
+schema, success means every object at rest in the tray, the tray holds the box's objects side by
+side within reach, and the objects' contacts hold up to the hand's presses. The strategies' tests
+are in tests/test_strategies.py, the segmentation's in tests/test_perception.py."""
 
 import gymnasium as gym
 import mujoco
@@ -33,6 +34,52 @@ def test_short_run_returns_the_schema():
     assert 0 <= vision["delivered"] <= vision["removed"] <= 1
     for mean_std in vision["attempts_by_remaining"].values():
         assert len(mean_std) == 2 and np.isfinite(mean_std).all()
+
+
+def _rest(env, name: str, xy) -> None:
+    """Set ``name`` down at ``xy`` (test setup, as a reset writes poses) and let it settle."""
+    u = env.unwrapped
+    pos, quat = u.world.object_pose(u.data, name)
+    u.world.set_object_pose(u.data, name, (*xy, pos[2]), quat)
+    mujoco.mj_forward(u.model, u.data)
+
+
+def test_success_is_every_object_at_rest_in_the_tray_not_an_empty_box():
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("can", "sponge"))
+    env.reset(seed=0)
+    u = env.unwrapped
+    tray = u.world.tray
+    _rest(env, "can", tray.centre[:2])
+    _rest(env, "sponge", (0.45, 0.30))  # out of the box, on the table
+    _, _, terminated, _, info = env.step({"primitive": 6})  # a release: nothing held
+    assert terminated and info["in_box"] == 0
+    assert not info["is_success"] and u.resting_in_tray() == ["can"]
+    _rest(env, "sponge", tray.centre[:2] + (0.12, 0.0))
+    _, reward, terminated, _, info = env.step({"primitive": 6})
+    assert terminated and info["is_success"] and reward > 0.9  # +1 for the sponge
+    env.close()
+
+
+def test_the_trays_places_lie_inside_it_side_by_side_and_within_the_workspace():
+    from mp_gym.envs.spaces import WORKSPACE_HIGH, WORKSPACE_LOW
+    from mp_gym.strategies import tray_places
+    from mp_gym.strategies.footprint import HAND_HALF_SPAN
+
+    env = gym.make("BoxEmpty-Tombatossals-v0")
+    env.reset(seed=0)
+    tray = env.unwrapped.world.tray
+    places = np.array(tray_places(tray))
+    assert len(places) >= 5  # a box's 5 objects, each at a place of its own
+    assert np.all(places >= WORKSPACE_LOW[:2]) and np.all(places <= WORKSPACE_HIGH[:2])
+    # each place holds an object up to 0.22 m long along y inside the lips
+    assert np.all(places[:, 1] - 0.11 >= tray.lower[1]) and np.all(
+        places[:, 1] + 0.11 <= tray.upper[1]
+    )
+    # the open fingers at one place stay clear of a 6 cm object at the next
+    gaps = np.diff(np.sort(places[:, 0]))
+    assert gaps.min() >= HAND_HALF_SPAN + 0.03
+    assert places[:, 0].min() - 0.03 >= tray.lower[0] and places[:, 0].max() + 0.03 <= tray.upper[0]
+    env.close()
 
 
 def test_a_pressed_marker_does_not_sink_through_the_box_bottom():

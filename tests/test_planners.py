@@ -26,8 +26,9 @@ def test_vision_box_planner_takes_a_can_out_of_the_box():
 
     env = VisionProposal(gym.make("BoxEmpty-Tombatossals-v0", objects=("can",)))
     info = _run(env, VisionBoxPlanner(), 30)
-    assert info["in_box"] == 0  # the episode ends as the can leaves the box, held over the tray
-    assert env.unwrapped.factory.detector.stable()
+    # the episode ends once the can is out of the box and out of the hand: set down in the tray
+    assert info["in_box"] == 0 and info["is_success"], info
+    assert env.unwrapped.resting_in_tray() == ["can"]
     env.close()
 
 

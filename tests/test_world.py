@@ -63,7 +63,8 @@ def test_world_info_locates_objects_box_and_tray(world) -> None:
         assert info.object_pose(data, name)[0][2] + obj.extent_lower[2] == pytest.approx(0.0)
     assert info.box.lower == pytest.approx((-0.13, -0.19, 0.01))
     assert info.box.upper == pytest.approx((0.13, 0.01, 0.08))
-    assert info.tray.centre[:2] == pytest.approx((0.0, 0.14))
+    assert info.tray.lower[:2] == pytest.approx((-0.28, 0.04))
+    assert info.tray.upper[:2] == pytest.approx((0.28, 0.28))
     assert model.body("box").weldid[0] == 0 and model.body("tray").weldid[0] == 0  # static
     assert model.geom("table").id >= 0
 

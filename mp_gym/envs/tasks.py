@@ -52,7 +52,9 @@ class BoxEmptyEnv(PrimitiveEnv):
     ==========  ============================================================================
     reward      +1 per object newly resting in the tray and out of the hand; -primitive_cost
                 per primitive (``info["reward_terms"]`` holds both; they sum to the reward)
-    terminated  no object is left in the box
+    terminated  no object is left in the box and the hand holds none (nothing is left to do)
+    success     ``info["is_success"]``: every object rests in the tray, out of the hand (an
+                empty box with an object on the table is not done)
     truncated   by the registration's ``max_episode_steps`` (150)
     ==========  ============================================================================
 
@@ -122,18 +124,21 @@ class BoxEmptyEnv(PrimitiveEnv):
             if tray.contains(self.world.object_pose(self.data, n)[0], xy_only=True)
         ]
 
+    def resting_in_tray(self) -> list[str]:
+        """The objects at rest in the tray while the hand holds nothing."""
+        if self.factory.detector.stable():
+            return []
+        return [n for n in self.in_tray() if _at_rest(self, n)]
+
     def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
         terms = super()._reward_terms(step, primitive)
-        held = self.factory.detector.stable()
-        new = [
-            n for n in self.in_tray() if n not in self._delivered and not held and _at_rest(self, n)
-        ]
+        new = [n for n in self.resting_in_tray() if n not in self._delivered]
         self._delivered.update(new)
         terms["delivered"] = float(len(new))
         return terms
 
     def _terminated(self) -> bool:
-        return not self.in_box()
+        return not self.in_box() and not self.factory.detector.stable()
 
     def _task_info(self) -> dict[str, Any]:
         left = len(self.in_box())
@@ -141,7 +146,7 @@ class BoxEmptyEnv(PrimitiveEnv):
             "in_box": left,
             "removed": len(self.object_kinds) - left,
             "delivered": len(self._delivered),
-            "is_success": left == 0,
+            "is_success": len(self.resting_in_tray()) == len(self.object_kinds),
         }
 
     def _task_kwargs(self) -> dict:

@@ -30,6 +30,7 @@ from mp_gym.strategies.actions import (
     lifted_by,
     reach_and_grasp,
     slide_steps,
+    tray_places,
 )
 from mp_gym.strategies.base import Strategy
 from mp_gym.strategies.blind import BlindExploration, RandomBlind
@@ -75,4 +76,5 @@ __all__ = [
     "slide",
     "slide_off_walls",
     "slide_steps",
+    "tray_places",
 ]

@@ -43,8 +43,18 @@ CYLINDRICAL, HOOK = (PRESHAPE_LIST.index(p) for p in (Preshape.CYLINDRICAL, Pres
 TRANSIT_Z = 0.30
 #: Where the depth camera's view of the box is clear of the arm (tool centre point, roll deg).
 VIEW_POSE = ((-0.22, -0.18, TRANSIT_Z), 45.0)
-#: Above the tray's centre; placed until contact, then released.
-TRAY_XY = (0.0, 0.14)
+#: The places in the tray, as a cell's pallet pattern: the centres of (columns along x, rows
+#: along y) cells of its inner space. Set down side by side, an object is neither dropped onto
+#: the last one nor knocked off by the next; the open hand (fingers 0.072 m either way of the
+#: tool centre point along the opposition axis, world x at :data:`PLACE_ROLL`) clears a
+#: neighbour 0.112 m away.
+TRAY_GRID = (5, 1)
+#: The hand's roll (deg) as it sets an object down: a top grasp closes across an object's narrow
+#: side, so its long side lies along the hand's y axis, here the tray's depth (world y).
+PLACE_ROLL = 0.0
+#: Tool centre point height (m) at which a place's descent is expected to meet the support; it
+#: goes on down to contact (Eq. 4), at most 0.10 m further (the place controller's bound).
+PLACE_Z = 0.12
 
 
 @dataclass(frozen=True)
@@ -119,12 +129,31 @@ def lift(x: float, y: float, yaw: float) -> dict:
     return {"primitive": TRANSPORT, "position": (x, y, TRANSIT_Z), "movement": GUARDED, "yaw": yaw}
 
 
-def deliver(yaw: float) -> tuple[dict, dict]:
-    """Carry a held object over the tray and put it down until contact (then release), the
-    roll of the grasp kept (turning the wrist in the carry swings the object in the hand)."""
+def tray_places(tray) -> tuple[tuple[float, float], ...]:
+    """The places (x, y) of :data:`TRAY_GRID` in the tray's inner space (a ``Region``, a
+    fixture whose pose the cell knows, as it knows the box's), the far row first: the carry to
+    a far place then passes over no placed object."""
+    columns, rows = TRAY_GRID
+    lower, upper = np.asarray(tray.lower[:2]), np.asarray(tray.upper[:2])
+    cell = (upper - lower) / (columns, rows)
+    return tuple(
+        (float(lower[0] + (i + 0.5) * cell[0]), float(upper[1] - (j + 0.5) * cell[1]))
+        for j in range(rows)
+        for i in range(columns)
+    )
+
+
+def deliver(yaw: float, place: tuple[float, float]) -> tuple[dict, dict]:
+    """Carry a held object over ``place`` in the tray, turning the hand from the grasp's roll
+    ``yaw`` to :data:`PLACE_ROLL` on the way, and put it down until contact (then release)."""
     return (
-        {"primitive": TRANSPORT, "position": (*TRAY_XY, TRANSIT_Z), "movement": FREE, "yaw": yaw},
-        {"primitive": PLACE, "position": (*TRAY_XY, 0.12), "movement": GUARDED, "yaw": yaw},
+        {
+            "primitive": TRANSPORT,
+            "position": (*place, TRANSIT_Z),
+            "movement": FREE,
+            "yaw": PLACE_ROLL,
+        },
+        {"primitive": PLACE, "position": (*place, PLACE_Z), "movement": GUARDED, "yaw": PLACE_ROLL},
     )
 
 
@@ -147,10 +176,22 @@ class Arm:
         self.env = env
         self.u = env.unwrapped
         self.steps = 0
+        self.places = tray_places(self.u.world.tray)
+        self.placed = 0  # objects set down in the tray so far: the next goes to the next place
+        #: called ``observer(action, info)`` after every step (a record keeper, not a strategy)
+        self.observer = None
+
+    def next_place(self) -> tuple[float, float]:
+        """Where the next object is set down (the pattern starts again once it is full)."""
+        place = self.places[self.placed % len(self.places)]
+        self.placed += 1
+        return place
 
     def step(self, **action) -> dict:
         self.steps += 1
         _, _, _, _, info = self.env.step(env_action(**action))
+        if self.observer is not None:
+            self.observer(action, info)
         return info
 
     def tcp(self) -> np.ndarray:

@@ -8,6 +8,7 @@ record only (objects remaining per attempt, the box emptied), never to decide an
 
 from __future__ import annotations
 
+from mp_gym.envs.spaces import PRIMITIVE_LIST
 from mp_gym.strategies.actions import (
     HOOK,
     TRANSIT_Z,
@@ -58,7 +59,7 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
     lifted = lifted_by(info)
     events = list(info["events"])
     if lifted:
-        for action in deliver(yaw):
+        for action in deliver(yaw, arm.next_place()):
             arm.step(**action)
     arm.open_and_retreat()
     arm.move((*arm.tcp()[:2], TRANSIT_Z), yaw)
@@ -76,6 +77,44 @@ def slide(arm: Arm, approach: Approach) -> Outcome:
     return Outcome(touched=info["event"] == "success", lifted=False, events=list(info["events"]))
 
 
+class LossRecord:
+    """The referee's record of where objects were lost: after every step, each object's place
+    (``box``, ``tray``, ``lifted``, ``table`` or ``floor``, from the simulator's ground truth) and
+    the moves onto the table or the floor, with the primitive during which they happened. For
+    the record only: no strategy reads it."""
+
+    def __init__(self, env) -> None:
+        self.u = env.unwrapped
+        self.lost: list[dict] = []
+        self._where = self.places()
+
+    def places(self) -> dict[str, str]:
+        world, data = self.u.world, self.u.data
+        out = {}
+        for name in world.objects:
+            pos = world.object_pose(data, name)[0]
+            if pos[2] < -0.05:
+                out[name] = "floor"
+            elif world.box.contains(pos, xy_only=True) and pos[2] < world.box.upper[2]:
+                out[name] = "box"
+            elif world.tray.contains(pos, xy_only=True) and pos[2] < 0.10:
+                out[name] = "tray"
+            elif pos[2] > 0.10:
+                out[name] = "lifted"
+            else:
+                out[name] = "table"
+        return out
+
+    def __call__(self, action: dict, info: dict) -> None:
+        now = self.places()
+        for name, place in now.items():
+            was = self._where[name]
+            if place != was and place in ("table", "floor"):
+                during = PRIMITIVE_LIST[action["primitive"]].value
+                self.lost.append({"object": name, "during": during, "from": was, "to": place})
+        self._where = now
+
+
 def empty_box(
     env, strategy: Strategy, *, max_attempts: int = 150, max_primitives: int = 6000
 ) -> dict:
@@ -85,11 +124,14 @@ def empty_box(
     attempts until that number dropped), ``attempts``, ``emptied``, ``stopped`` (why it ended:
     ``strategy_done``, ``strategy_gave_up`` (:attr:`Strategy.gave_up`), ``attempt_bound`` or
     ``primitive_bound``),
-    ``delivered`` and ``primitives``. The record reads the ground truth (``in_box``); the
-    strategy does not (but for the random-blind "person").
+    ``delivered`` (at rest in the tray), ``primitives``, ``lost`` (objects that came onto the
+    table or the floor, when and from where: :class:`LossRecord`) and ``ends`` (where each
+    object ended). The record reads the ground truth; the strategy does not (but for the
+    random-blind "person").
     """
     u = env.unwrapped
     arm = Arm(env)
+    arm.observer = record = LossRecord(env)
     counts: dict[int, int] = {}
     remaining = len(u.in_box())
     current = 0
@@ -122,8 +164,10 @@ def empty_box(
         "attempts": attempts,
         "emptied": not u.in_box(),
         "left_in_box": len(u.in_box()),
-        "delivered": len(u.in_tray()),
+        "delivered": len(u.resting_in_tray()),
         "stopped": stopped,
         "primitives": arm.steps,
         "slides": slides,
+        "lost": record.lost,
+        "ends": record.places(),
     }
