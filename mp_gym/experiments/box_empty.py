@@ -183,7 +183,7 @@ def summarize(results: list[dict], seeds: int | list[int]) -> dict:
         "trials": [
             {k: r.get(k, seeds[0] if k == "experiment_seed" else None) for k in keys}
             | {"censored": r["attempts"] - _counted(r)}
-            | {"slides": r.get("slides", 0)}
+            | {"slides": r.get("slides", 0), "lost": r.get("lost", []), "ends": r.get("ends", {})}
             for r in results
         ],
     }
