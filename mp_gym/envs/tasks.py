@@ -52,7 +52,7 @@ class BoxEmptyEnv(PrimitiveEnv):
     ==========  ============================================================================
     reward      +1 per object newly resting in the tray and out of the hand; -primitive_cost
                 per primitive (``info["reward_terms"]`` holds both; they sum to the reward)
-    terminated  no object is left in the box and the hand holds none (nothing is left to do)
+    terminated  no object is left in the box, the hand holds none and all are at rest
     success     ``info["is_success"]``: every object rests in the tray, out of the hand (an
                 empty box with an object on the table is not done)
     truncated   by the registration's ``max_episode_steps`` (150)
@@ -138,7 +138,11 @@ class BoxEmptyEnv(PrimitiveEnv):
         return terms
 
     def _terminated(self) -> bool:
-        return not self.in_box() and not self.factory.detector.stable()
+        # nothing left to do once the box is empty, the hand empty and every object at rest (a
+        # can still rocking after its release is judged a step later, not as a failure)
+        if self.in_box() or self.factory.detector.stable():
+            return False
+        return all(_at_rest(self, n) for n in self._object_names())
 
     def _task_info(self) -> dict[str, Any]:
         left = len(self.in_box())
