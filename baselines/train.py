@@ -9,7 +9,8 @@ Algorithms and the action each sees:
 ppo, sac       the flat RAPS-style Box(21) of :class:`mp_gym.wrappers.FlattenPrimitiveAction`
                (argmax over logits for the discrete parts)
 maskable_ppo   MaskablePPO (sb3-contrib) on a MultiDiscrete discretisation of the Dict action
-               (:class:`DiscretePrimitiveAction`), the primitive mask applied to its first part
+               (:class:`mp_gym.wrappers.DiscretePrimitiveAction`), the primitive mask applied to
+               its first part
 hybrid_ppo     PPO with :class:`hybrid_ppo.HybridPolicy` on the Dict action: masked categorical
                over primitives, per-primitive Gaussian / categorical parameters
 =============  ================================================================================
@@ -42,7 +43,6 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -92,35 +92,6 @@ class TaskOutcome(gym.Wrapper):
         return info
 
 
-class DiscretePrimitiveAction(gym.ActionWrapper):
-    """The Dict action as MultiDiscrete: primitive, position bins (3 axes), yaw, tilt (2),
-    movement, preshape; bins are evenly spaced over [-1, 1]. ``action_masks()`` is MaskablePPO's
-    concatenated mask (the primitive mask, then all-valid for the other parts)."""
-
-    def __init__(self, env: gym.Env, position_bins: int = 11, angle_bins: int = 5) -> None:
-        super().__init__(env)
-        self.pos_bins, self.ang_bins = position_bins, angle_bins
-        p, a = position_bins, angle_bins
-        self.action_space = spaces.MultiDiscrete([7, p, p, p, a, a, a, 3, 5])
-
-    def action(self, action):
-        a = np.asarray(action, dtype=np.int64)
-        pos = np.linspace(-1, 1, self.pos_bins)
-        ang = np.linspace(-1, 1, self.ang_bins)
-        return {
-            "primitive": int(a[0]),
-            "position": pos[a[1:4]].astype(np.float32),
-            "yaw": ang[a[4:5]].astype(np.float32),
-            "tilt": ang[a[5:7]].astype(np.float32),
-            "movement": int(a[7]),
-            "preshape": int(a[8]),
-        }
-
-    def action_masks(self) -> np.ndarray:
-        rest = int(self.action_space.nvec[1:].sum())
-        return np.concatenate([self.env.unwrapped.action_masks(), np.ones(rest, dtype=bool)])
-
-
 def task_env(env_id: str, **kwargs) -> gym.Env:
     """The registered env as every policy here sees it (trained, random and scripted), with the
     outcome info (:class:`TaskOutcome`). BoxEmpty: the blind observation (proprioception, F/T,
@@ -135,7 +106,7 @@ def task_env(env_id: str, **kwargs) -> gym.Env:
 
 def wrap(env: gym.Env, algo: str) -> gym.Env:
     """A :func:`task_env` made ready for ``algo``."""
-    from mp_gym.wrappers import FlattenPrimitiveAction
+    from mp_gym.wrappers import DiscretePrimitiveAction, FlattenPrimitiveAction
 
     if algo in ("ppo", "sac"):
         return FlattenPrimitiveAction(env)

@@ -18,7 +18,7 @@ table and checks it):
 - on the envs: :mod:`~mp_gym.strategies` (box emptying), :mod:`~mp_gym.wrappers`,
   :mod:`~mp_gym.rollout` (:func:`run_asm`);
 - front doors: :mod:`~mp_gym.experiments`, :mod:`~mp_gym.bench`, :mod:`~mp_gym.draw`,
-  :mod:`~mp_gym.cli`.
+  :mod:`~mp_gym.reference` (``docs/observations.md``), :mod:`~mp_gym.cli`.
 
 ``import mp_gym`` reads and checks ASMs and registers the envs without importing MuJoCo.
 """

@@ -21,7 +21,9 @@ import numpy as np
 from mp_gym.errors import MpGymError
 
 
-def _headless() -> bool:
+def headless() -> bool:
+    """Whether this is a Linux machine without a display (no window can open: no GLFW, no
+    ``render_mode="human"``)."""
     return sys.platform.startswith("linux") and not (
         os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
     )
@@ -30,14 +32,14 @@ def _headless() -> bool:
 def prefer_egl() -> None:
     """Choose EGL for offscreen rendering on a display-less Linux machine, if nothing was chosen
     and MuJoCo is not imported yet (MuJoCo reads ``MUJOCO_GL`` once, at import)."""
-    if _headless() and "mujoco" not in sys.modules:
+    if headless() and "mujoco" not in sys.modules:
         os.environ.setdefault("MUJOCO_GL", "egl")
 
 
 def _glfw_without_display():
     """MuJoCo's GL-context module when it chose GLFW (its default) on a machine that has no
     display, where GLFW cannot work; else None."""
-    if not _headless():
+    if not headless():
         return None
     try:
         from mujoco.rendering.classic import gl_context

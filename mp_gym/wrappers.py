@@ -1,5 +1,11 @@
-"""Wrappers for learners: the primitive action as one Box (RAPS-style, for Stable-Baselines3),
-and the vision strategy's grasp proposal appended to a BoxEmpty observation."""
+"""Wrappers for learners: the primitive action as one Box (RAPS-style, for Stable-Baselines3's
+PPO and SAC) or as MultiDiscrete bins with an action mask (for sb3-contrib's MaskablePPO), and
+the vision strategy's grasp proposal appended to a BoxEmpty observation.
+
+Every wrapper records its constructor arguments (:class:`gymnasium.utils.RecordConstructorArgs`),
+so that ``env.spec`` names it and ``gym.make(env.spec)`` and Gymnasium's ``check_env`` rebuild
+the wrapped env.
+"""
 
 from __future__ import annotations
 
@@ -23,7 +29,7 @@ from mp_gym.seeding import stream
 from mp_gym.strategies import VIEW_POSE, Outcome, Vision, grasped_by, lifted_by
 
 
-class FlattenPrimitiveAction(gym.ActionWrapper):
+class FlattenPrimitiveAction(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     """The Dict primitive action as one ``Box(-1, 1, (21,), float32)``.
 
     Layout: 7 primitive logits | position (3) | yaw (1) | tilt (2) | 3 movement logits |
@@ -41,7 +47,8 @@ class FlattenPrimitiveAction(gym.ActionWrapper):
     }
 
     def __init__(self, env: gym.Env) -> None:
-        super().__init__(env)
+        gym.utils.RecordConstructorArgs.__init__(self)
+        gym.ActionWrapper.__init__(self, env)
         assert len(PRIMITIVE_LIST) == 7 and len(MOVEMENT_LIST) == 3 and len(PRESHAPE_LIST) == 5
         self.action_space = spaces.Box(-1.0, 1.0, (21,), np.float32)
 
@@ -62,7 +69,61 @@ class FlattenPrimitiveAction(gym.ActionWrapper):
         return self.env.unwrapped.action_masks()
 
 
-class VisionProposal(gym.Wrapper):
+class DiscretePrimitiveAction(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
+    """The Dict primitive action as ``MultiDiscrete([7, p, p, p, a, a, a, 3, 5])``, the action
+    space sb3-contrib's ``MaskablePPO`` takes (it takes no Box, so not
+    :class:`FlattenPrimitiveAction`; a masked hybrid action is sb3-contrib issue #65).
+
+    Layout: primitive | position bins (3 axes, ``position_bins`` each) | yaw bin | tilt bins (2,
+    ``angle_bins`` each) | movement | preshape. The bins are evenly spaced over the normalised
+    range [-1, 1] (:mod:`mp_gym.envs.spaces`). :meth:`action_masks` is MaskablePPO's concatenated
+    mask: the env's primitive mask, then all-valid for the other parts.
+    """
+
+    def __init__(self, env: gym.Env, position_bins: int = 11, angle_bins: int = 5) -> None:
+        for name, bins in (("position_bins", position_bins), ("angle_bins", angle_bins)):
+            if not isinstance(bins, (int, np.integer)) or bins < 2:
+                raise ValueError(
+                    f"{name} must be an integer >= 2 (the range's two ends), got {bins!r}"
+                )
+        gym.utils.RecordConstructorArgs.__init__(
+            self, position_bins=position_bins, angle_bins=angle_bins
+        )
+        gym.ActionWrapper.__init__(self, env)
+        p, a = int(position_bins), int(angle_bins)
+        self._position = np.linspace(-1, 1, p).astype(np.float32)
+        self._angle = np.linspace(-1, 1, a).astype(np.float32)
+        self.action_space = spaces.MultiDiscrete(
+            [len(PRIMITIVE_LIST), p, p, p, a, a, a, len(MOVEMENT_LIST), len(PRESHAPE_LIST)]
+        )
+
+    def action(self, action):
+        a = np.asarray(action)
+        if (
+            a.shape != (9,)
+            or not np.issubdtype(a.dtype, np.integer)
+            or not self.action_space.contains(a.astype(np.int64))
+        ):
+            raise ValueError(
+                f"action must be 9 integers within {self.action_space} "
+                "(primitive, 3 position bins, yaw bin, 2 tilt bins, movement, preshape); "
+                f"got {np.array2string(np.asarray(action), threshold=12)}"
+            )
+        return {
+            "primitive": int(a[0]),
+            "position": self._position[a[1:4]],
+            "yaw": self._angle[a[4:5]],
+            "tilt": self._angle[a[5:7]],
+            "movement": int(a[7]),
+            "preshape": int(a[8]),
+        }
+
+    def action_masks(self) -> np.ndarray:
+        rest = int(self.action_space.nvec[1:].sum())
+        return np.concatenate([self.env.unwrapped.action_masks(), np.ones(rest, dtype=bool)])
+
+
+class VisionProposal(gym.Wrapper, gym.utils.RecordConstructorArgs):
     """BoxEmpty: the experiments' vision strategy as a perception front end for a learner.
 
     After every step that leaves the tool centre point at the view pose
@@ -98,7 +159,8 @@ class VisionProposal(gym.Wrapper):
     )
 
     def __init__(self, env: gym.Env, seed: int = 0) -> None:
-        super().__init__(env)
+        gym.utils.RecordConstructorArgs.__init__(self, seed=seed)
+        gym.Wrapper.__init__(self, env)
         base = env.observation_space
         if not isinstance(base, spaces.Box) or len(base.shape) != 1:
             raise ValueError(

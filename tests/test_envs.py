@@ -52,6 +52,46 @@ def test_sb3_check_env_on_the_flattened_action_has_no_warning(env_id):
     assert [str(w.message) for w in caught] == []
 
 
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_gymnasium_check_env_with_rendering_through_the_flattened_action(env_id):
+    env = FlattenPrimitiveAction(gym.make(env_id, render_mode="rgb_array"))
+    wrapped = "is different from the unwrapped version"  # Gymnasium's note on any wrapper
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env)  # re-makes the env from env.spec in every mode of its metadata
+    bad = [
+        str(w.message) for w in caught if not any(a in str(w.message) for a in (*ALLOWED, wrapped))
+    ]
+    assert bad == []
+    remade = gym.make(env.spec)
+    assert isinstance(remade, FlattenPrimitiveAction) and remade.spec.id == env_id
+    remade.close()
+    env.close()
+
+
+def test_every_wrapper_is_remade_from_its_spec():
+    from mp_gym.wrappers import DiscretePrimitiveAction, VisionProposal
+
+    box = VisionProposal(gym.make("BoxEmpty-Melfa-v0", observation_mode="blind"), seed=4)
+    discrete = DiscretePrimitiveAction(gym.make("PushPick-Melfa-v0"), position_bins=7)
+    for env in (box, discrete):
+        remade = gym.make(env.spec)
+        assert type(remade) is type(env) and remade.spec == env.spec
+        assert remade.observation_space == env.observation_space
+        assert remade.action_space == env.action_space
+    assert gym.make(box.spec).seed == 4
+
+
+def test_human_rendering_without_a_display_is_an_exception(monkeypatch):
+    monkeypatch.setattr("sys.platform", "linux")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(gym.error.Error, match="no display"):
+        gym.make("PushPick-Melfa-v0", render_mode="human").render()
+    env = gym.make("PushPick-Melfa-v0", render_mode="rgb_array")
+    assert env.metadata["render_modes"] == ["rgb_array"]  # what check_env re-makes it in
+
+
 def _random_actions(env, n, seed):
     space = env.action_space
     space.seed(seed)

@@ -78,6 +78,7 @@ MAY_IMPORT = {
     "experiments": {"envs", "errors", "paths", "provenance", "rollout", "strategies"},
     "bench": {"envs", "experiments", "mujoco", "robot"},
     "draw": {"asm", "errors", "recording", "vocabulary"},
+    "reference": {"envs", "wrappers"},
     "cli": {
         "asm",
         "bench",

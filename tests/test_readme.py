@@ -22,9 +22,8 @@ def _snippets():
 
 def test_the_learner_and_planner_snippets_run(monkeypatch):
     monkeypatch.chdir(ROOT)
-    snippets = _snippets()
-    assert len(snippets) >= 2
-    learner, planner = snippets[0], snippets[1]
+    (learner,) = [s for s in _snippets() if "FlattenPrimitiveAction" in s]
+    (planner,) = [s for s in _snippets() if "run_asm" in s]
     scope: dict = {}
     exec(learner, scope)
     assert "event" in scope["info"] and scope["env"].action_space.shape == (21,)
@@ -32,3 +31,14 @@ def test_the_learner_and_planner_snippets_run(monkeypatch):
     exec(planner, scope)
     assert scope["trace"].outcome in ("success", "failure")
     assert scope["trace"].steps[0].controller == "melfa.move"
+
+
+def test_the_maskable_ppo_snippet_trains(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    (snippet,) = [s for s in _snippets() if "MaskablePPO" in s]
+    scope: dict = {}
+    exec(snippet, scope)
+    assert scope["model"].num_timesteps == 64
+    mask = scope["env"].action_masks()
+    assert mask.shape == (int(scope["env"].action_space.nvec.sum()),)
+    assert not mask[4]  # Melfa: no slide, masked

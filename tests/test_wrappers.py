@@ -84,3 +84,33 @@ def test_bad_box_actions_are_refused_naming_the_box(flat):
 
 def test_the_action_mask_is_the_envs(flat):
     assert flat.action_masks().tolist() == flat.env.action_masks().tolist()
+
+
+def test_the_discrete_action_picks_bins_that_the_env_action_space_holds():
+    from mp_gym.wrappers import DiscretePrimitiveAction
+
+    env = DiscretePrimitiveAction(_PrimitiveSpaceEnv(), position_bins=5, angle_bins=3)
+    assert env.action_space.nvec.tolist() == [7, 5, 5, 5, 3, 3, 3, 3, 5]
+    space = primitive_action_space()
+    env.action_space.seed(0)
+    for _ in range(20):
+        action = env.action(env.action_space.sample())
+        assert space.contains({k: action[k] for k in space.spaces})
+    first = env.action(np.array([2, 0, 2, 4, 1, 0, 2, 1, 3]))
+    assert first["primitive"] == 2 and first["movement"] == 1 and first["preshape"] == 3
+    np.testing.assert_array_equal(first["position"], [-1.0, 0.0, 1.0])
+    np.testing.assert_array_equal(first["tilt"], [-1.0, 1.0])
+    mask = env.action_masks()
+    assert mask.shape == (int(env.action_space.nvec.sum()),) and mask[:7].tolist() == (
+        _PrimitiveSpaceEnv().action_masks().tolist()
+    )
+
+
+@pytest.mark.parametrize("bad", [[0] * 8, [7, 0, 0, 0, 0, 0, 0, 0, 0], [0.5] * 9, "x"])
+def test_a_bad_discrete_action_is_a_value_error_naming_the_space(bad):
+    from mp_gym.wrappers import DiscretePrimitiveAction
+
+    with pytest.raises(ValueError, match="MultiDiscrete"):
+        DiscretePrimitiveAction(_PrimitiveSpaceEnv()).action(bad)
+    with pytest.raises(ValueError, match="position_bins"):
+        DiscretePrimitiveAction(_PrimitiveSpaceEnv(), position_bins=1)

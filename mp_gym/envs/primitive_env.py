@@ -18,6 +18,7 @@ objects by ~0.1 mm at every reset and reseeds the noise streams from the seed mi
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -34,10 +35,23 @@ from mp_gym.robot.spec import CONTROL_PERIOD
 from mp_gym.seeding import perturbation, seed_sequence, stream
 from mp_gym.session import make_session
 from mp_gym.translation import translate
+from mp_gym.video import headless
 from mp_gym.vocabulary import Event, Primitive
 
 OBSERVATION_MODES = ("state", "blind", "depth")
 EVENTS = tuple(Event)
+
+
+@dataclass(frozen=True)
+class ObservationEntry:
+    """One named part of the flat observation: ``size`` numbers in ``unit``."""
+
+    name: str
+    size: int
+    unit: str
+    meaning: str
+
+
 #: The env's own streams (besides ``np_random`` and the robot's): see :meth:`PrimitiveEnv.stream`.
 ENV_STREAMS = ("approach", "faults", "perturb.pose")
 
@@ -57,7 +71,8 @@ class PrimitiveEnv(gym.Env):
         embodiment: ``"tombatossals"`` or ``"melfa"``.
         observation_mode: ``"state"`` (proprioception, F/T, tactile, last event, object poses),
             ``"blind"`` (no object poses), ``"depth"`` (blind + the depth image).
-        render_mode: ``"rgb_array"`` or ``"human"``.
+        render_mode: ``"rgb_array"`` or ``"human"`` (a window: on a machine without a display it
+            raises ``gymnasium.error.Error``, and ``metadata`` lists only ``"rgb_array"``).
         control_period: seconds per controller tick (a multiple of the 2 ms physics step).
         grasp_controller: Tombatossals only: ``"robust"`` (Sec. 4.1) or ``"naive"`` (Sec. 5.1).
         primitive_cost: reward subtracted per primitive.
@@ -86,6 +101,16 @@ class PrimitiveEnv(gym.Env):
             raise UnknownNameError(
                 choices(render_mode, self.metadata["render_modes"], "render mode")
             )
+        if headless():
+            # no window can open here: an exception to catch, not GLFW ending the interpreter;
+            # and the modes this env can render, so that check_env re-makes it only in those
+            if render_mode == "human":
+                raise gym.error.Error(
+                    "render_mode='human' opens a window and this machine has no display "
+                    "(DISPLAY and WAYLAND_DISPLAY are unset); use render_mode='rgb_array' "
+                    "(offscreen, EGL) or run where a display is"
+                )
+            self.metadata = {**self.metadata, "render_modes": ["rgb_array"]}
         self._init_kwargs = dict(
             embodiment=embodiment,
             observation_mode=observation_mode,
@@ -146,17 +171,69 @@ class PrimitiveEnv(gym.Env):
     def _object_names(self) -> list[str]:
         return list(self.world.objects)
 
-    def _proprio_size(self) -> int:
-        nf = len(self.robot.spec.fingers)
-        nq = len(self.robot.spec.arm_joints)
-        # tcp pos, hand x and z axes, arm joints, finger forces, aperture, wrench,
-        # last event (one-hot, + none), grasp stable, time
-        return 3 + 6 + nq + nf + 1 + 6 + (len(EVENTS) + 1) + 1 + 1
+    def _proprio_entries(self) -> list[ObservationEntry]:
+        spec = self.robot.spec
+        events = ", ".join(e.value for e in EVENTS)
+        return [
+            ObservationEntry("tcp_position", 3, "m", "tool centre point, world frame"),
+            ObservationEntry(
+                "hand_x_axis", 3, "unit vector", "the fingers' opposition axis, world frame"
+            ),
+            ObservationEntry(
+                "hand_z_axis",
+                3,
+                "unit vector",
+                "the tool z axis, palm to fingertips (world -z for a top grasp), world frame",
+            ),
+            ObservationEntry(
+                "arm_joints",
+                len(spec.arm_joints),
+                "rad",
+                ", ".join(spec.arm_joints) + " (base first)",
+            ),
+            *(
+                ObservationEntry(
+                    f"finger_force.{f.name}",
+                    1,
+                    "N",
+                    "the finger's tactile reading (total normal force)",
+                )
+                for f in spec.fingers
+            ),
+            ObservationEntry("aperture", 1, "m", "opening between the opposing pads"),
+            ObservationEntry(
+                "wrench",
+                6,
+                "N, N m",
+                "wrist F/T less the hand's weight: force then torque about the tool centre point, "
+                "tool axes (+m g along z holding a mass m; zeros without an F/T sensor)",
+            ),
+            ObservationEntry(
+                "last_event",
+                len(EVENTS) + 1,
+                "one-hot",
+                f"the abstract event that ended the last primitive: {events}, none (after reset)",
+            ),
+            ObservationEntry("grasp_stable", 1, "0 / 1", "the grasp detector: held stable"),
+            ObservationEntry("time", 1, "s", "simulated time"),
+        ]
+
+    def observation_entries(self) -> list[ObservationEntry]:
+        """The flat observation (``"proprio"`` in ``depth`` mode) entry by entry, in order: the
+        reference of ``docs/observations.md`` (:mod:`mp_gym.envs.reference`)."""
+        entries = self._proprio_entries()
+        if self.observation_mode == "state":
+            for n in self._object_names():
+                entries += [
+                    ObservationEntry(f"object.{n}.position", 3, "m", "world frame (ground truth)"),
+                    ObservationEntry(
+                        f"object.{n}.quaternion", 4, "w, x, y, z", "world frame (ground truth)"
+                    ),
+                ]
+        return entries
 
     def _observation_space(self) -> spaces.Space:
-        n = self._proprio_size()
-        if self.observation_mode == "state":
-            n += 7 * len(self._object_names())
+        n = sum(e.size for e in self.observation_entries())
         box = spaces.Box(-np.inf, np.inf, (n,), np.float64)
         if self.observation_mode != "depth":
             return box

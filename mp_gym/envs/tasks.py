@@ -13,7 +13,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from mp_gym.envs.primitive_env import PrimitiveEnv
+from mp_gym.envs.primitive_env import ObservationEntry, PrimitiveEnv
 from mp_gym.errors import UnknownNameError, choices
 from mp_gym.perception import estimate_top_grasp
 from mp_gym.vocabulary import Event, Primitive
@@ -219,8 +219,14 @@ class GraspRobustnessEnv(PrimitiveEnv):
     def _world(self) -> dict:
         return {"objects": [ObjectPlacement(self.object_kind, (0.0, 0.0))]}
 
-    def _proprio_size(self) -> int:
-        return super()._proprio_size() + 7
+    def _proprio_entries(self) -> list[ObservationEntry]:
+        estimate = "the approach estimate of the top grasp (perception, with the approach error)"
+        return [
+            *super()._proprio_entries(),
+            ObservationEntry("approach_position", 3, "m", f"{estimate}: where it starts, world"),
+            ObservationEntry("approach_direction", 3, "unit vector", f"{estimate}: its axis"),
+            ObservationEntry("approach_yaw", 1, "deg", f"{estimate}: the env's yaw"),
+        ]
 
     def _proprio(self) -> np.ndarray:
         a = self.approach
