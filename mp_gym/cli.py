@@ -12,7 +12,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from mp_gym.errors import ASMError, MpGymError
+from mp_gym.errors import ASMError, MpGymError, TranslationError
 
 EXIT_OK, EXIT_FAILURE, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -25,19 +25,30 @@ def _print_error(exc: MpGymError) -> None:
         print(f"mp-gym: error: {exc}", file=sys.stderr)
 
 
+def _located(file: str, line: int) -> str:
+    """``FILE:LINE`` (``FILE`` where the line is unknown)."""
+    return f"{file}:{line}" if line else file
+
+
 def _cmd_check(args: argparse.Namespace) -> int:
     from mp_gym.asm import load_asm
+    from mp_gym.translation import check_bindings
 
     asm = load_asm(args.file)
     bindings = _parse_set(args.set)
     # parameters without a default nor a --set value are bound at run time: checked here at a
     # placeholder, so that the rest of the plan is still translated
+    check_bindings(asm, bindings)  # with or without an embodiment
     unbound = [p.name for p in asm.parameters if p.default is None and p.name not in bindings]
     if args.embodiment is not None:
         from mp_gym.embodiments import check_translatable
 
         placeholders = dict.fromkeys(unbound, (0.0, 0.0, 0.1))
-        check_translatable(asm, args.embodiment, {**placeholders, **bindings})
+        try:
+            check_translatable(asm, args.embodiment, {**placeholders, **bindings})
+        except TranslationError as exc:
+            print(f"{_located(args.file, exc.line)}: {exc}", file=sys.stderr)
+            return EXIT_INVALID
     target = f" for {args.embodiment}" if args.embodiment is not None else ""
     print(
         f"{args.file}: ok: '{asm.name}', {len(asm.states)} states, "
@@ -75,6 +86,8 @@ def _parse_set(values: list[str]) -> dict[str, tuple[float, float, float]]:
     bindings = {}
     for item in values:
         name, sep, value = item.partition("=")
+        if name in bindings:  # the last would silently win
+            raise BindingError(f"--set {name}: given twice; give each parameter once")
         try:
             xyz = tuple(float(v) for v in value.split(","))
         except ValueError:
@@ -87,9 +100,45 @@ def _parse_set(values: list[str]) -> dict[str, tuple[float, float, float]]:
     return bindings
 
 
+#: What ``--video`` writes (imageio's ffmpeg writer: the container follows the suffix).
+VIDEO_SUFFIXES = (".mp4", ".mkv", ".mov", ".webm", ".avi")
+
+
+def check_output_file(path: str, flag: str, suffixes: Sequence[str]) -> None:
+    """Raise :class:`MpGymError` unless ``path`` ends in one of ``suffixes`` and can be written
+    (its folder made, a probe file written there): before anything runs, so a bad path costs
+    nothing."""
+    import tempfile
+    from pathlib import Path
+
+    target = Path(path)
+    if target.suffix.lower() not in suffixes:
+        raise MpGymError(
+            f"{flag} {path}: unknown file type {target.suffix or '(no suffix)'!r}; "
+            f"valid: a path ending {', '.join(suffixes)}"
+        )
+    if target.is_dir():
+        raise MpGymError(f"{flag} {path}: is a directory, not a file")
+    for ancestor in target.absolute().parents:
+        if ancestor.exists() and not ancestor.is_dir():
+            raise MpGymError(f"{flag} {path}: lies under {ancestor}, which is a file")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=target.parent):
+            pass
+    except OSError as exc:
+        raise MpGymError(
+            f"{flag} {path}: cannot write there ({exc.strerror or exc}); give a writable path"
+        ) from None
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from mp_gym.rollout import run_asm
 
+    if args.video:
+        check_output_file(args.video, "--video", VIDEO_SUFFIXES)
+    if args.record:
+        check_output_file(args.record, "--record", (".npz",))
     trace = run_asm(
         args.file,
         args.embodiment,
@@ -104,9 +153,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(trace.to_json())
     if trace.outcome == "error":
         if not args.json:
+            where = _located(args.file, trace.error.get("line", 0))
             print(
-                f"{args.file}: {trace.error['kind']} error: {trace.error['message']}",
-                file=sys.stderr,
+                f"{where}: {trace.error['kind']} error: {trace.error['message']}", file=sys.stderr
             )
         return EXIT_INVALID
     if not args.json:

@@ -75,13 +75,17 @@ class TranslationError(MpGymError):
         state: the abstract state that failed, ``""`` for the machine as a whole.
         primitive: its primitive type.
         missing: what the embodiment lacks (a capability, a controller, a parameter).
+        line: the state's line in its XML file (0: unknown), set by the translator.
     """
 
-    def __init__(self, reason: str, *, state: str = "", primitive: str = "", missing: str = ""):
+    def __init__(
+        self, reason: str, *, state: str = "", primitive: str = "", missing: str = "", line: int = 0
+    ):
         self.reason = reason
         self.state = state
         self.primitive = primitive
         self.missing = missing
+        self.line = line
         super().__init__(reason)
 
 

@@ -131,7 +131,13 @@ class Trace:
     wall_time: float = 0.0
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """The trace as JSON data: the deterministic part (two runs with the same seed on one
+        machine give the same) and, apart under ``"timing"``, the wall times."""
+        record = asdict(self)
+        timing = {"wall_time": record.pop("wall_time")}
+        timing["step_wall_times"] = [step.pop("wall_time") for step in record["steps"]]
+        record["timing"] = timing
+        return record
 
     def to_json(self, indent: int | None = 2) -> str:
         return json.dumps(self.to_dict(), indent=indent)

@@ -61,6 +61,8 @@ def world_of(asm: ASM, rng: np.random.Generator | None, pose_noise: float):
 def _error_trace(asm_name: str, embodiment: str, kind: str, exc: MpGymError) -> Trace:
     trace = Trace(asm_name, embodiment)
     trace.error = {"kind": kind, "message": str(exc)}
+    if getattr(exc, "line", 0):  # a translation error's state line
+        trace.error["line"] = exc.line
     return trace
 
 
@@ -143,11 +145,13 @@ def run_asm(
     if faults is not None:
         injector.install(session.robot, session.plant, spawn_rng(session.robot.rng))
     wall = time.perf_counter()
+    completed = False
     try:
         trace = run_fsm(fsm, session.plant, budget=budget or Budget(), trace=trace, on_tick=ticker)
+        completed = True
     finally:
         if recorder is not None:
-            recorder.close()
+            recorder.close(complete=completed)  # an interrupted video stays named .partial
         if faults is not None:
             injector.uninstall()
     if timeline is not None and timeline is not record:

@@ -34,6 +34,8 @@ from mp_gym.vocabulary import (
 
 #: Largest magnitude (m) of a bound coordinate: the parser's and the bindings' bound, summed.
 MAX_COORDINATE = 2e3
+#: Bound (m) on a run-time parameter's coordinates (a bound point may add an offset to it).
+MAX_BINDING = 1e3
 
 
 @dataclass(frozen=True)
@@ -115,8 +117,11 @@ def check_bindings(asm: ASM, bindings: Mapping[str, Vec3]) -> dict[str, Vec3]:
             raise BindingError(
                 f"parameter '{name}': expected x,y,z numbers, got {value!r}"
             ) from None
-        if len(xyz) != 3 or not all(abs(v) < 1e3 for v in xyz):
-            raise BindingError(f"parameter '{name}': expected 3 finite numbers, got {value!r}")
+        if len(xyz) != 3 or not all(abs(v) < MAX_BINDING for v in xyz):  # False for NaN
+            raise BindingError(
+                f"parameter '{name}': expected 3 coordinates (m), each finite and within "
+                f"+-{MAX_BINDING:g} m, got {value!r}"
+            )
         checked[name] = xyz
     return checked
 
@@ -181,45 +186,56 @@ def translate(asm: ASM, factory: Factory, bindings: Mapping[str, Vec3] | None = 
     """The embodiment-specific FSM of ``asm`` (raises TranslationError / BindingError)."""
     bindings = check_bindings(asm, bindings or {})
     failure = next((s.name for s in asm.states if s.type == "failure"), None)
-    supported = factory.supported()
     states: dict[str, FsmState] = {}
     for state in asm.states:
         if state.terminal:
             states[state.name] = FsmState(state.name, state.type, None, state.type, (), 0.0)
             continue
-        primitive = Primitive(state.type)
-        if primitive not in supported:
-            raise TranslationError(
-                f"state '{state.name}': {factory.embodiment} has no '{primitive}' primitive "
-                f"(supported: {', '.join(sorted(supported))})",
-                state=state.name,
-                primitive=primitive.value,
-                missing=f"primitive {primitive}",
-            )
-        bound = bind_state(state, asm, bindings)
-        controller_name, build = factory.controller(bound)
-        transitions = []
-        for t in asm.transitions_from(state.name):
-            conditions = tuple(factory.conditions(event, bound) for event in t.events)
-            transitions.append(FsmTransition(t.destination, t.events, conditions))
-        listed = {e for t in asm.transitions_from(state.name) for e in t.events}
-        if failure is not None:
-            for event in (Event.HARDWARE_FAILURE, Event.TIMEOUT):
-                if event not in listed:
-                    transitions.append(
-                        FsmTransition(
-                            failure, (event,), (factory.conditions(event, bound),), default=True
-                        )
-                    )
-        timeout = state.params.get("timeout") or factory.default_timeout(bound)
-        probes = tuple((event, factory.conditions(event, bound)) for event in Event)
-        states[state.name] = FsmState(
-            state.name,
-            state.type,
-            build,
-            controller_name,
-            tuple(transitions),
-            float(timeout),
-            probes,
-        )
+        try:
+            states[state.name] = _translated(state, asm, factory, bindings, failure)
+        except TranslationError as exc:
+            exc.line = exc.line or state.line  # the message's FILE:LINE
+            raise
     return FSM(asm.name, factory.embodiment, states, asm.initial.name)
+
+
+def _translated(
+    state: State, asm: ASM, factory: Factory, bindings: Mapping[str, Vec3], failure: str | None
+) -> FsmState:
+    """One non-terminal state's controller, transitions, timeout and event probes."""
+    supported = factory.supported()
+    primitive = Primitive(state.type)
+    if primitive not in supported:
+        raise TranslationError(
+            f"state '{state.name}': {factory.embodiment} has no '{primitive}' primitive "
+            f"(supported: {', '.join(sorted(supported))})",
+            state=state.name,
+            primitive=primitive.value,
+            missing=f"primitive {primitive}",
+        )
+    bound = bind_state(state, asm, bindings)
+    controller_name, build = factory.controller(bound)
+    transitions = []
+    for t in asm.transitions_from(state.name):
+        conditions = tuple(factory.conditions(event, bound) for event in t.events)
+        transitions.append(FsmTransition(t.destination, t.events, conditions))
+    listed = {e for t in asm.transitions_from(state.name) for e in t.events}
+    if failure is not None:
+        for event in (Event.HARDWARE_FAILURE, Event.TIMEOUT):
+            if event not in listed:
+                transitions.append(
+                    FsmTransition(
+                        failure, (event,), (factory.conditions(event, bound),), default=True
+                    )
+                )
+    timeout = state.params.get("timeout") or factory.default_timeout(bound)
+    probes = tuple((event, factory.conditions(event, bound)) for event in Event)
+    return FsmState(
+        state.name,
+        state.type,
+        build,
+        controller_name,
+        tuple(transitions),
+        float(timeout),
+        probes,
+    )

@@ -167,6 +167,10 @@ class VideoRecorder:
         shadows: bool | None = None,
     ) -> None:
         self.model, self.data, self.path, self.fps = model, data, str(path), int(fps)
+        # frames go to PATH's ".partial" sibling, renamed to PATH once the run completes: an
+        # interrupted run leaves no valid-looking truncated video under the name asked for
+        final = Path(self.path)
+        self.partial_path = str(final.with_name(f"{final.stem}.partial{final.suffix}"))
         if self.fps <= 0:
             raise MpGymError(f"video fps must be a positive integer, got {fps}")
         import mujoco
@@ -194,7 +198,7 @@ class VideoRecorder:
         import imageio.v2 as imageio
 
         Path(self.path).parent.mkdir(parents=True, exist_ok=True)
-        return imageio.get_writer(self.path, fps=self.fps, macro_block_size=1, quality=7)
+        return imageio.get_writer(self.partial_path, fps=self.fps, macro_block_size=1, quality=7)
 
     def _write(self, frame: np.ndarray, copies: int = 1) -> None:
         if self._writer is None:
@@ -253,9 +257,11 @@ class VideoRecorder:
             frame = self.overlay(frame, lines, _colour(kind))
         return frame
 
-    def close(self) -> None:
+    def close(self, complete: bool = True) -> None:
+        """Finish the video: the final still and the rename to :attr:`path` when ``complete``;
+        else what was written stays at :attr:`partial_path`."""
         try:
-            if self.hold > 0 and self.frames_written:
+            if complete and self.hold > 0 and self.frames_written:
                 frame = self._final_frame()
                 if frame is not None:
                     self._write(frame, round(self.hold * self.fps))
@@ -263,6 +269,8 @@ class VideoRecorder:
             if self._writer is not None:
                 self._writer.close()
                 self._writer = None
+                if complete:
+                    os.replace(self.partial_path, self.path)
             self.renderer.close()
 
 

@@ -1,3 +1,4 @@
+import os
 import subprocess
 import sys
 
@@ -87,3 +88,112 @@ def test_version_is_the_installed_distributions(capsys):
     assert exit_.value.code == 0
     assert capsys.readouterr().out.strip() == f"mp-gym {mp_gym.__version__}"
     assert mp_gym.__version__ == version("mp-gym")  # pyproject.toml and the package agree
+
+
+def _no_work(monkeypatch):
+    """Any trial or rollout is a test failure: the input checks must come first."""
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("work started before the input was checked")
+
+    monkeypatch.setattr("mp_gym.experiments.grasp_robustness.run_trial", refuse)
+    monkeypatch.setattr("mp_gym.rollout.run_asm", refuse)
+
+
+def _bad_inputs(tmp_path):
+    from mp_gym.paths import asm_dir
+
+    plan = str(asm_dir() / "pick_and_place.xml")
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    fifo = tmp_path / "plan.xml"
+    os.mkfifo(fifo)
+    experiment = ["experiment", "grasp-robustness", "--trials", "1"]
+    run = ["run", plan, "--embodiment", "melfa"]
+    return {
+        "out is a file": ([*experiment, "--out", str(afile)], "is a file"),
+        "out under a file": ([*experiment, "--out", str(afile / "sub")], "which is a file"),
+        "out unwritable": ([*experiment, "--out", "/proc/mp_gym_out"], "cannot write there"),
+        "negative seed": ([*experiment, "--seed", "-1"], "non-negative"),
+        "empty embodiment": (["check", plan, "--embodiment", ""], "unknown embodiment ''"),
+        "video unwritable": ([*run, "--video", "/proc/mp_gym.mp4"], "cannot write there"),
+        "video as text": ([*run, "--video", str(tmp_path / "v.txt")], "unknown file type '.txt'"),
+        "video no suffix": ([*run, "--video", str(tmp_path / "v")], "(no suffix)"),
+        "video under a file": ([*run, "--video", str(afile / "v.mp4")], "which is a file"),
+        "record as text": (
+            [*run, "--record", str(tmp_path / "r.txt")],
+            "valid: a path ending .npz",
+        ),
+        "set twice": ([*run, "--set", "place=0,0,0", "--set", "place=0,0,1"], "given twice"),
+        "set too far": (["check", plan, "--set", "place=1e5,0,0"], "within +-1000 m"),
+        "plan is a fifo": (["check", str(fifo)], "not a regular file"),
+        "plan is a folder": (["check", str(tmp_path)], "a directory"),
+    }
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        "out is a file",
+        "out under a file",
+        "out unwritable",
+        "negative seed",
+        "empty embodiment",
+        "video unwritable",
+        "video as text",
+        "video no suffix",
+        "video under a file",
+        "record as text",
+        "set twice",
+        "set too far",
+        "plan is a fifo",
+        "plan is a folder",
+    ],
+)
+def test_bad_paths_seeds_names_and_files_are_one_line_exit_2_before_any_work(
+    case, tmp_path, monkeypatch, capsys
+):
+    _no_work(monkeypatch)
+    argv, says = _bad_inputs(tmp_path)[case]
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own usage errors
+        code = exc.code
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and says in err
+    assert len(err.splitlines()) == 1 or err.splitlines()[0].startswith("usage:")
+    assert "Traceback" not in err
+
+
+def test_check_names_the_line_of_a_state_the_robot_cannot_translate(capsys):
+    from mp_gym.paths import asm_dir
+
+    slide = asm_dir() / "slide_flat.xml"
+    line = next(i for i, t in enumerate(slide.read_text().splitlines(), 1) if "slide_object" in t)
+    assert main(["check", str(slide), "--embodiment", "melfa"]) == 2
+    assert capsys.readouterr().err.startswith(f"{slide}:{line}: state 'slide_object': ")
+    assert main(["run", str(slide), "--embodiment", "melfa"]) == 2
+    assert capsys.readouterr().err.startswith(f"{slide}:{line}: translation error: ")
+
+
+def test_two_runs_with_one_seed_differ_only_in_their_timing(capsys):
+    import json
+
+    from mp_gym.paths import asm_dir
+
+    plan = str(asm_dir() / "grasp_lift.xml")
+    traces = []
+    for _ in range(2):
+        assert main(["run", plan, "--embodiment", "melfa", "--seed", "4", "--json"]) in (0, 1)
+        trace = json.loads(capsys.readouterr().out)
+        assert set(trace["timing"]) == {"wall_time", "step_wall_times"}
+        trace.pop("timing")
+        traces.append(trace)
+    assert traces[0] == traces[1]
+
+
+def test_workers_are_capped_at_the_cores_and_the_trials():
+    from mp_gym.experiments.runner import run_experiment
+
+    summary, _ = run_experiment("cross-embodiment", trials=1, workers=48, progress=False)
+    assert summary["provenance"]["workers"] <= min(os.cpu_count() or 1, 2)

@@ -103,9 +103,7 @@ def asm_fingerprint(path, embodiment: str, seed: int, faults=None) -> tuple:
 
     trace = run_asm(path, embodiment, seed=seed, on_tick=on_tick, faults=faults)
     record = trace.to_dict()
-    record.pop("wall_time")
-    for step in record["steps"]:
-        step.pop("wall_time")
+    record.pop("timing")  # the wall times: all that may differ between two such runs
     return record, digest.hexdigest()
 
 

@@ -114,7 +114,7 @@ def test_parameters_bind_from_defaults_and_overrides():
     assert factory.bound["put_down"].params["path"] == (pytest.approx((0.1, 0.1, 0.07)),)
     with pytest.raises(BindingError, match="unknown parameter 'plce'"):
         translate(asm, factory, {"plce": (0, 0, 0)})
-    with pytest.raises(BindingError, match="3 finite numbers"):
+    with pytest.raises(BindingError, match="each finite and within"):
         translate(asm, factory, {"place": (0, 0)})
 
 

@@ -238,9 +238,9 @@ def test_a_processing_instruction_fetches_nothing(listener):
     assert asm.name == "t" and hits == []
 
 
-def test_an_infinite_file_and_a_big_file_are_read_only_up_to_the_limit(tmp_path):
-    with no_hang(), pytest.raises(ASMError, match="larger than"):
-        load_asm("/dev/zero")
+def test_a_device_is_refused_and_a_big_file_is_read_only_up_to_the_limit(tmp_path):
+    with no_hang(), pytest.raises(ASMError, match="not a regular file"):
+        load_asm("/dev/zero")  # endless; a FIFO would block: neither is a plan file
     big = tmp_path / "big.xml"
     big.write_bytes(valid().encode() + b" " * (3 * MAX_BYTES))
     with no_hang(), pytest.raises(ASMError, match="larger than"):

@@ -71,6 +71,11 @@ def read_source(source: str | bytes | os.PathLike) -> tuple[bytes, str]:
             ) from None
     path = Path(source)
     try:
+        if path.exists() and not path.is_file():  # a FIFO would block, a directory fail later
+            kind = "a directory" if path.is_dir() else "not a regular file"
+            raise parse_error(
+                f"cannot read the file: {kind} (a plan is an .xml file)", file=str(path)
+            )
         with path.open("rb") as handle:
             data = handle.read(MAX_BYTES + 1)
     except (OSError, ValueError) as exc:  # ValueError: a NUL or a lone surrogate in the path

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import tempfile
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -54,27 +55,27 @@ def _resolve_seeds(seed: int | None, seeds: Sequence[int] | str | None) -> list[
 
 
 def check_out_dir(out: str | os.PathLike, name: str | None = None) -> Path:
-    """Raise :class:`MpGymError` unless ``out`` is (or can be made) a writable directory; runs
-    before any trial so that a bad ``--out`` costs nothing."""
+    """Make ``out`` (a directory) and write a probe file in it, or raise :class:`MpGymError`
+    naming what is wrong; runs before any trial so that a bad ``--out`` costs nothing (a
+    permission check alone passes for root on a read-only or virtual file system)."""
     path = Path(out)
-    if path.exists():
-        if not path.is_dir():
-            raise MpGymError(f"--out {path}: is a file, not a directory")
-        if not os.access(path, os.W_OK | os.X_OK):
-            raise MpGymError(f"--out {path}: the directory is not writable")
-        if name is not None:
-            target = path / f"{name.replace('-', '_')}.json"
-            if target.is_dir():
-                raise MpGymError(f"--out {path}: {target} is a directory, not a file")
-        return path
-    for ancestor in path.absolute().parents:
-        if ancestor.exists():
-            if not ancestor.is_dir():
-                raise MpGymError(f"--out {path}: lies under {ancestor}, which is a file")
-            if not os.access(ancestor, os.W_OK | os.X_OK):
-                raise MpGymError(f"--out {path}: cannot be created, {ancestor} is not writable")
-            return path
-    raise MpGymError(f"--out {path}: no existing folder above it")
+    for ancestor in (path, *path.absolute().parents):
+        if ancestor.exists() and not ancestor.is_dir():
+            where = "is a file" if ancestor == path else f"lies under {ancestor}, which is a file"
+            raise MpGymError(f"--out {path}: {where}, not a directory")
+    if name is not None:
+        target = path / f"{name.replace('-', '_')}.json"
+        if target.is_dir():
+            raise MpGymError(f"--out {path}: {target} is a directory, not a file")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        raise MpGymError(
+            f"--out {path}: cannot write there ({exc.strerror or exc}); give a writable directory"
+        ) from None
+    return path
 
 
 def _check_distinct(specs: Sequence[dict]) -> None:
@@ -228,8 +229,9 @@ def run_experiment(
     specs = [spec for s in seed_values for spec in module.trial_specs(n, s)]
     _check_distinct(specs)
     order = _schedule(module, specs)
-    workers = (os.cpu_count() or 1) if workers is None else max(1, int(workers))
-    workers = min(workers, len(specs))
+    cores = os.cpu_count() or 1
+    # never more processes than trials or cores: more only share the same cores
+    workers = min(cores if workers is None else max(1, int(workers)), cores, len(specs))
     from mp_gym.provenance import provenance
 
     # the commit and the tree as the trials start: a commit made while they run is not theirs
