@@ -1,6 +1,7 @@
 """Every registered environment: the checkers, determinism, pickling, vector envs, masks,
 reward terms, bad actions."""
 
+import copy
 import pickle
 import warnings
 
@@ -114,12 +115,24 @@ def test_two_instances_are_deterministic_and_rewards_sum(env_id):
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
-def test_pickle_round_trip_continues_identically(env_id):
+def test_pickled_and_deep_copied_mid_episode_an_env_continues_bitwise(env_id):
     env = gym.make(env_id).unwrapped
     env.reset(seed=5)
-    clone = pickle.loads(pickle.dumps(env))
-    action = {"primitive": 0, "position": np.array([0.2, 0.0, 0.3], np.float32), "movement": 1}
-    np.testing.assert_array_equal(env.step(action)[0], clone.step(action)[0])
+    actions = _random_actions(env, 6, seed=2)
+    for action in actions[:3]:
+        env.step(action)
+    copies = [pickle.loads(pickle.dumps(env)), copy.deepcopy(env)]
+    for action in actions[3:]:
+        obs, reward, term, trunc, info = env.step(action)
+        for clone in copies:
+            c_obs, c_reward, c_term, c_trunc, c_info = clone.step(action)
+            np.testing.assert_array_equal(obs, c_obs)
+            assert (reward, term, trunc) == (c_reward, c_term, c_trunc)
+            assert info["physics_steps"] == c_info["physics_steps"]
+            assert info["trace"] == c_info["trace"] and info["event"] == c_info["event"]
+    for clone in copies:
+        np.testing.assert_array_equal(env.data.qpos, clone.data.qpos)
+        np.testing.assert_array_equal(env.data.ctrl, clone.data.ctrl)
 
 
 def test_async_vector_env():

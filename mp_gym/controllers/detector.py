@@ -6,6 +6,7 @@ robust grasp asks it whether its fingers hold the object.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import ClassVar
 
 import numpy as np
 
@@ -21,6 +22,9 @@ class GraspDetector:
     seconds, so one noisy tick does not end a transport, and a hand that never held anything
     loses nothing. The memory spans states and ``env.step`` calls; :meth:`reset` clears it.
     """
+
+    #: What the detector remembers between ticks (:mod:`mp_gym.robot.state`)
+    EPISODE_STATE: ClassVar[tuple[str, ...]] = ("_misses", "_tick_time", "_stable", "_held_since")
 
     def __init__(
         self,

@@ -32,6 +32,7 @@ from mp_gym.envs.spaces import action_state, decode_action, primitive_action_spa
 from mp_gym.errors import MpGymError, UnknownNameError, choices
 from mp_gym.execution import Budget, run_fsm
 from mp_gym.robot.spec import CONTROL_PERIOD
+from mp_gym.robot.state import episode_state, restore_episode_state
 from mp_gym.seeding import perturbation, seed_sequence, stream
 from mp_gym.session import make_session
 from mp_gym.translation import translate
@@ -398,15 +399,24 @@ class PrimitiveEnv(gym.Env):
 
     # -- pickling: rebuild from the constructor's arguments, then restore the physics state --------
 
+    def _parts(self) -> dict:
+        """The robot parts whose tick-to-tick state travels with a pickled env."""
+        return {
+            "arm": self.robot.arm,
+            "hand": self.robot.hand,
+            "plant": self.plant,
+            "detector": self.factory.detector,
+        }
+
     def __getstate__(self):
-        size = mujoco.mj_stateSize(self.model, mujoco.mjtState.mjSTATE_INTEGRATION)
-        state = np.empty(size)
-        mujoco.mj_getState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        # the whole MjData (MuJoCo pickles it), not only the integration state: the kinematics
+        # a step leaves (computed before its last integration) are what the next observation
+        # and controller tick read, and a recomputed mj_forward would differ from them
         episode = {k: getattr(self, k) for k in self._episode_state}
-        episode["plant_clock"] = (self.plant.time, self.plant.physics_steps)
         return {
             "kwargs": self._task_kwargs(),
-            "physics": state,
+            "data": self.data,
+            "parts": {name: episode_state(part) for name, part in self._parts().items()},
             "rng": self._np_random,
             "streams": None if self._streams is None else dict(self._streams),
             "robot_streams": self.robot.streams(),
@@ -417,18 +427,14 @@ class PrimitiveEnv(gym.Env):
 
     def __setstate__(self, saved):
         self.__init__(**saved["kwargs"])
-        mujoco.mj_setState(
-            self.model, self.data, saved["physics"], mujoco.mjtState.mjSTATE_INTEGRATION
-        )
-        mujoco.mj_forward(self.model, self.data)
-        self.robot.reset()
+        mujoco.mj_copyData(self.data, self.model, saved["data"])  # in place: views stay live
+        for name, part in self._parts().items():
+            restore_episode_state(part, saved["parts"][name])
         self._np_random = saved["rng"]
         self._streams, self._perturb = saved["streams"], saved["perturb"]
         self.robot.set_streams(saved["robot_streams"])
         self.robot.sensors.samples = dict(saved["noise_samples"])
-        episode = dict(saved["episode"])
-        self.plant.time, self.plant.physics_steps = episode.pop("plant_clock")
-        for key, value in episode.items():
+        for key, value in saved["episode"].items():
             setattr(self, key, value)
 
     def _task_kwargs(self) -> dict:

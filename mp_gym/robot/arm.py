@@ -11,6 +11,7 @@ preallocated here; the tick itself allocates (almost) nothing.
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
 import mujoco
 import numpy as np
@@ -100,6 +101,9 @@ class Arm:
         max_lead: largest distance (rad) of a servo target from its measured joint.
         limit_margin: servo targets stay this far (rad) inside the joint ranges.
     """
+
+    #: What the servo loop carries between ticks (:mod:`mp_gym.robot.state`)
+    EPISODE_STATE: ClassVar[tuple[str, ...]] = ("_target", "_twist", "_mode")
 
     def __init__(
         self,

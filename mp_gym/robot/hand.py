@@ -21,6 +21,8 @@ them touch.
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import mujoco
 import numpy as np
 
@@ -50,6 +52,20 @@ class Hand:
         settle_velocity: actuator speed below which a finger counts as still.
         settle_time: seconds the fingers must stay still before the hand is settled.
     """
+
+    #: What the hand's servo loop carries between ticks (:mod:`mp_gym.robot.state`)
+    EPISODE_STATE: ClassVar[tuple[str, ...]] = (
+        "_t",
+        "_g",
+        "_r",
+        "_sq",
+        "_frozen",
+        "_closing",
+        "_saturate",
+        "_ramping",
+        "_still",
+        "openings",
+    )
 
     def __init__(
         self,

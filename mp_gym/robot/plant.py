@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import ClassVar
 
 import mujoco
 import numpy as np
@@ -29,6 +30,15 @@ _WARNING_IDS = np.array(sorted(FAULT_WARNINGS))
 
 class RobotPlant:
     """Drives a :class:`~mp_gym.robot.robot.Robot` one control period per :meth:`step`."""
+
+    #: The clock and the fault watch (:mod:`mp_gym.robot.state`)
+    EPISODE_STATE: ClassVar[tuple[str, ...]] = (
+        "time",
+        "physics_steps",
+        "_fault",
+        "_counts",
+        "_seen",
+    )
 
     def __init__(self, robot) -> None:
         self.robot = robot
