@@ -91,6 +91,7 @@ MAY_IMPORT = {
         "provenance",
         "recording",
         "rollout",
+        "translation",  # check: a plan's --set bindings, with or without an embodiment
         "vocabulary",
     },
     "__init__": {"asm", "embodiments", "envs", "errors", "rollout", "vocabulary"},
