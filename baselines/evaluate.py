@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from mp_gym.envs.registration import env_id_argument
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 POLICIES = ("trained", "random", "scripted")
@@ -305,7 +307,7 @@ def merge(results: Path, entry: dict) -> None:
 def main(argv=None) -> dict | None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--model", type=Path, help="a run directory of train.py")
-    p.add_argument("--env", help="env id (default: the model's)")
+    p.add_argument("--env", type=env_id_argument, help="env id (default: the model's)")
     p.add_argument("--episodes", type=int, default=50)
     p.add_argument("--seed", type=int, default=10_000, help="episode i resets with SEED + i")
     p.add_argument("--policies", nargs="+", default=list(POLICIES), choices=POLICIES + EXTRA)

@@ -44,6 +44,8 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+from mp_gym.envs.registration import env_id_argument
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 ALGOS = ("ppo", "sac", "maskable_ppo", "hybrid_ppo")
@@ -400,7 +402,9 @@ def callbacks(out: Path, total: int, n_envs: int, checkpoint_every: int, max_wal
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--env", required=True, help="e.g. GraspRobustness-Tombatossals-v0")
+    p.add_argument(
+        "--env", required=True, type=env_id_argument, help="e.g. GraspRobustness-Tombatossals-v0"
+    )
     p.add_argument("--algo", required=True, choices=ALGOS)
     p.add_argument("--timesteps", type=int, required=True, help="primitive steps (all envs)")
     p.add_argument("--seed", type=int, default=0)

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from mp_gym.envs.registration import env_id_argument
 from mp_gym.robot.spec import CONTROL_PERIOD
 
 #: Control ticks between two state snapshots of the raw replay.
@@ -459,6 +460,7 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--env",
         action="append",
+        type=env_id_argument,
         metavar="ID",
         help="env ID (repeatable; default: every registered one)",
     )

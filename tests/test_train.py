@@ -23,11 +23,14 @@ def test_256_step_smoke_run_writes_a_model(tmp_path, algo):
         [
             "--env", ENV, "--algo", algo, "--timesteps", "256", "--seed", "0",
             "--out", str(out), "--hyper", json.dumps({"n_steps": 128, "n_epochs": 1}),
+            *(["--tensorboard"] if algo == "ppo" else []),
         ]
     )  # fmt: skip
     assert run["timesteps"] >= 256
     for name in ("model.zip", "vecnormalize.pkl", "episodes.csv", "run.json"):
         assert (out / name).is_file(), name
+    if algo == "ppo":  # the train extra's tensorboard wrote its event file
+        assert list((out / "tb").rglob("events.out.tfevents.*"))
     model = train.load_model(algo, out / "model.zip")
     assert model.num_timesteps == run["timesteps"]
 
@@ -149,3 +152,17 @@ def test_planner_demonstrations_split_over_workers_are_the_serial_ones():
 
     assert len(serial["actions"]) == len(split["actions"])
     assert rows(serial) == rows(split)
+
+
+@pytest.mark.parametrize("script", ["train.py", "evaluate.py"])
+def test_a_bad_env_id_is_a_usage_error_not_a_traceback(script):
+    import subprocess
+
+    argv = ["--env", "BoxEmpty-Tomba-v0", "--algo", "ppo", "--timesteps", "1", "--out", "/tmp/x"]
+    result = subprocess.run(
+        [sys.executable, str(BASELINES / script), *argv[: 2 if script == "evaluate.py" else 8]],
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert "did you mean 'BoxEmpty-Tombatossals-v0'" in result.stderr

@@ -42,3 +42,15 @@ def register_envs() -> None:
                     max_episode_steps=task.max_episode_steps,
                     kwargs={"embodiment": embodiment},
                 )
+
+
+def env_id_argument(text: str) -> str:
+    """An argparse ``type`` for an env ID: a usage error naming the close match and every ID,
+    where ``gymnasium.make`` would end in a traceback suggesting a Gymnasium env."""
+    import argparse
+
+    from mp_gym.errors import choices
+
+    if text not in ENV_IDS:
+        raise argparse.ArgumentTypeError(choices(text, ENV_IDS, "env ID"))
+    return text
