@@ -223,8 +223,9 @@ def to_dot(graph: Graph) -> str:
         }
         if _is_highlighted(graph, state.name):
             attrs.update(color=HIGHLIGHT, penwidth="3")
-        elif graph.visits:
-            attrs.update(fontcolor="#666666", color="#999999")
+        elif graph.visits:  # not visited: the type's colour faded, dark text still legible
+            attrs.update(fillcolor=_faded(TYPE_COLOURS[state.type]), fontcolor="#555555")
+            attrs.update(color="#999999")
         out.append(f"  {ids[state.name]} [{_dot_attrs(attrs)}];")
     out.append(f"  init -> {ids[asm.initial.name]};")
     for edge in graph.edges:
@@ -237,6 +238,12 @@ def to_dot(graph: Graph) -> str:
     out.append(_dot_legend(asm))
     out.append("}")
     return "\n".join(out) + "\n"
+
+
+def _faded(colour: str, keep: float = 0.35) -> str:
+    """``colour`` (``#rrggbb``) mixed with white, ``keep`` of it left."""
+    rgb = [int(colour[i : i + 2], 16) for i in (1, 3, 5)]
+    return "#" + "".join(f"{round(255 - keep * (255 - c)):02x}" for c in rgb)
 
 
 def _dot_attrs(attrs: dict[str, str]) -> str:

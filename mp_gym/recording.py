@@ -325,6 +325,23 @@ def _wrench_noise_free(sensors) -> np.ndarray:
 # -- the figure ------------------------------------------------------------------------------------
 
 
+#: A span's label runs across it when one character per this fraction of the time axis fits.
+_CHAR_WIDTH = 0.009
+
+
+def _span_label(name: str, width: float, size: float) -> dict:
+    """A band label's text, rotation and font size for a span ``width`` (a fraction of the time
+    axis) wide: across it where it fits, else upright with each word (``_``-separated) on its
+    own line, smaller for a long word, so that no label is clipped to a fragment such as
+    ``ding_grasp``."""
+    longest = max(len(line) for line in name.splitlines())
+    if longest * _CHAR_WIDTH * size / 8 <= width:
+        return {"s": name, "rotation": 0, "fontsize": size}
+    lines = name.replace("_", "_\n")
+    longest = max(len(line) for line in lines.splitlines())
+    return {"s": lines, "rotation": 90, "fontsize": size * min(1.0, 8 / max(longest, 1))}
+
+
 def plot_recording(
     recording: Recording | str | os.PathLike,
     out: str | os.PathLike,
@@ -377,20 +394,17 @@ def plot_recording(
     for name, a, b in state_segs:
         kind = rec.state_types[index[name]]
         band.axvspan(max(a, lo), min(b, hi), ymin=0.5, ymax=1.0, color=TYPE_COLOURS.get(kind))
-        narrow = (min(b, hi) - max(a, lo)) < 0.07 * (hi - lo)
-        band.text(
-            0.5 * (max(a, lo) + min(b, hi)), 0.75, name if narrow else f"{name}\n({kind})",
-            ha="center", va="center", fontsize=8, clip_on=True, rotation=90 if narrow else 0,
-        )  # fmt: skip
+        width = (min(b, hi) - max(a, lo)) / (hi - lo)
+        label = name if width < 0.07 else f"{name}\n({kind})"
+        middle = 0.5 * (max(a, lo) + min(b, hi))
+        band.text(middle, 0.75, ha="center", va="center", **_span_label(label, width, 8))
     cmap = plt.get_cmap("tab20")
     phases = [p for p in rec.phase_names if p]
     for name, a, b in phase_segs:
         colour = cmap(phases.index(name) % 20)
         band.axvspan(max(a, lo), min(b, hi), ymin=0.0, ymax=0.48, color=colour, alpha=0.6)
-        band.text(
-            0.5 * (max(a, lo) + min(b, hi)), 0.24, name, ha="center", va="center", fontsize=7,
-            clip_on=True, rotation=0 if (min(b, hi) - max(a, lo)) > 0.08 * (hi - lo) else 90,
-        )  # fmt: skip
+        label = _span_label(name, (min(b, hi) - max(a, lo)) / (hi - lo), 7)
+        band.text(0.5 * (max(a, lo) + min(b, hi)), 0.24, ha="center", va="center", **label)
     band.set_yticks([0.75, 0.24], ["state", "phase"])
     band.set_ylim(0, 1)
     band.set_title(title or _title(rec, bool(use_tared.any())), fontsize=10)

@@ -157,3 +157,32 @@ def test_labels_are_escaped(tmp_path):
     assert 'label="say \\"hi\\" #1 |x| <b>\\n(move)"' in dot
     if dot_available():
         draw(load_asm(xml), tmp_path / "odd.svg")
+
+
+def test_an_unvisited_state_keeps_legible_text_on_its_faded_colour(tmp_path):
+    from mp_gym.recording import TYPE_COLOURS
+
+    path = next(p for p in library_asms() if p.stem == "pick_and_place")
+    steps = [("approach", "success", "pregrasp", 0.77)]
+    trace = tmp_path / "t.json"
+    trace.write_text(json.dumps(_trace("pick_and_place", steps, "failure")))
+    dot = draw(path, tmp_path / "t.dot", trace=str(trace))
+    fail = next(line for line in dot.splitlines() if 'label="fail_end' in line)
+    red = TYPE_COLOURS["failure"]
+    assert f'fillcolor="{red}"' not in fail and 'fontcolor="#555555"' in fail
+    r, g, b = (int(_fill(fail)[i : i + 2], 16) for i in (1, 3, 5))
+    assert min(r, g, b) > 150  # pale: the dark grey text stands out (not grey on red)
+
+
+def _fill(line: str) -> str:
+    return line.split('fillcolor="')[1][:7]
+
+
+def test_a_narrow_phase_label_is_wrapped_upright_not_clipped():
+    from mp_gym.recording import _span_label
+
+    wide = _span_label("alignment", 0.3, 7)
+    assert wide == {"s": "alignment", "rotation": 0, "fontsize": 7}
+    narrow = _span_label("force_adaptation", 0.02, 7)
+    assert narrow["rotation"] == 90 and narrow["s"].split() == ["force_", "adaptation"]
+    assert narrow["fontsize"] < 7
