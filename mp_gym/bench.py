@@ -47,6 +47,7 @@ ENV_KEYS = (
     "raw_steps_per_s",
     "physics_steps",
     "primitives_per_s",
+    "sim_s_per_wall_s",
     "primitives",
     "make_s",
     "reset_s",
@@ -248,6 +249,10 @@ def bench_env(
         "raw_steps_per_s": round(statistics.median(raw_rates)),
         "physics_steps": total_steps,
         "primitives_per_s": round(total_primitives / total_wall, 2) if total_wall else 0.0,
+        # simulated seconds per wall second inside env.step (the real-time factor)
+        "sim_s_per_wall_s": round(total_steps * model.opt.timestep / total_wall, 1)
+        if total_wall
+        else 0.0,
         "primitives": {
             p: {
                 "count": len(w),
@@ -412,7 +417,8 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
     head = (
         "| env | ratio | "
         + ("before | " if old else "")
-        + ("env steps/s | raw steps/s | primitives/s | make s | reset s | peak RSS MB |")
+        + "env steps/s | raw steps/s | primitives/s | sim s / wall s | make s | reset s | "
+        + "peak RSS MB |"
     )
     lines += [head, "|" + "---|" * (head.count("|") - 1)]
     for e in result["envs"]:
@@ -421,7 +427,8 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
         )
         lines.append(
             f"| {e['env_id']} | {e['ratio']:.2f} | {prev}{e['env_steps_per_s']} | "
-            f"{e['raw_steps_per_s']} | {e['primitives_per_s']} | {e['make_s']:.3f} | "
+            f"{e['raw_steps_per_s']} | {e['primitives_per_s']} | "
+            f"{e.get('sim_s_per_wall_s', '-')} | {e['make_s']:.3f} | "
             f"{e['reset_s']:.3f} | {e['peak_rss_mb']} |"
         )
     if before:
