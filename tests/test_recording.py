@@ -173,6 +173,24 @@ def test_video_has_the_expected_frames_and_an_overlay(egl, tmp_path):
     assert band.max() > 200  # with white text in it
 
 
+def test_an_interrupted_video_is_left_named_as_partial(egl, tmp_path):
+    out = tmp_path / "cut.mp4"
+    ticks = []
+
+    def interrupt(context, state):
+        ticks.append(state.name)
+        if len(ticks) == 3:
+            raise KeyboardInterrupt  # Ctrl-C on the way
+
+    with pytest.raises(KeyboardInterrupt):
+        run_asm(SHORT, "melfa", video=out, on_tick=interrupt)
+    assert not out.exists()  # nothing valid-looking under the name asked for
+    assert (tmp_path / "cut.partial.mp4").stat().st_size > 0
+    trace = run_asm(SHORT, "melfa", video=out)  # a complete run renames it
+    assert trace.outcome == "success" and out.exists()
+    assert not (tmp_path / "cut.partial.mp4").exists()
+
+
 def test_record_video_wrapper_works_on_every_env(egl, tmp_path):
     pytest.importorskip("moviepy", reason="gymnasium's RecordVideo writes through moviepy")
     import gymnasium as gym
