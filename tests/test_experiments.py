@@ -5,6 +5,7 @@ Most tests run canned trials (a monkeypatched ``run_trial``): they test the runn
 summaries, not the physics."""
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -216,7 +217,8 @@ def test_longest_first_results_in_spec_order(canned):
 def test_the_json_does_not_depend_on_the_workers(canned):
     one, _ = run_experiment("box-empty", trials=2, seeds=[0, 1], workers=1, progress=False)
     many, _ = run_experiment("box-empty", trials=2, seeds=[0, 1], workers=16, progress=False)
-    assert many["provenance"]["workers"] == 12  # at most one per trial
+    # at most one per trial and one per core
+    assert many["provenance"]["workers"] == min(12, os.cpu_count() or 1)
     assert json.dumps(_deterministic(one)) == json.dumps(_deterministic(many))
     assert one["timing"]["worker_s"] >= 0 and len(many["timing"]["trial_wall_s"]) == 12
 
@@ -295,12 +297,15 @@ def test_cli_seed_and_seeds_together_is_a_usage_error(canned, capsys):
 
 
 def _unwritable(monkeypatch, path):
-    real = runner.os.access
+    """Writing into ``path`` fails, as it does on a read-only file system (even for root)."""
+    real = runner.tempfile.TemporaryFile
 
-    def access(p, mode):
-        return False if str(p) == str(path) else real(p, mode)
+    def temporary_file(*args, dir=None, **kwargs):
+        if str(dir) == str(path):
+            raise PermissionError(13, "Permission denied")
+        return real(*args, dir=dir, **kwargs)
 
-    monkeypatch.setattr(runner.os, "access", access)
+    monkeypatch.setattr(runner.tempfile, "TemporaryFile", temporary_file)
 
 
 @pytest.mark.parametrize("case", ["file", "under a file", "not writable", "json is a folder"])
@@ -312,7 +317,7 @@ def test_cli_bad_out_fails_before_any_trial(canned, tmp_path, capsys, monkeypatc
     elif case == "under a file":
         out, why = a_file / "results", "which is a file"
     elif case == "not writable":
-        out, why = tmp_path / "locked", "not writable"
+        out, why = tmp_path / "locked", "cannot write there (Permission denied)"
         out.mkdir()
         _unwritable(monkeypatch, out)
     else:
