@@ -36,9 +36,9 @@ def _cmd_check(args: argparse.Namespace) -> int:
 
     asm = load_asm(args.file)
     bindings = _parse_set(args.set)
+    check_bindings(asm, bindings)  # with or without an embodiment
     # parameters without a default nor a --set value are bound at run time: checked here at a
     # placeholder, so that the rest of the plan is still translated
-    check_bindings(asm, bindings)  # with or without an embodiment
     unbound = [p.name for p in asm.parameters if p.default is None and p.name not in bindings]
     if args.embodiment is not None:
         from mp_gym.embodiments import check_translatable

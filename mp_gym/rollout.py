@@ -61,7 +61,7 @@ def world_of(asm: ASM, rng: np.random.Generator | None, pose_noise: float):
 def _error_trace(asm_name: str, embodiment: str, kind: str, exc: MpGymError) -> Trace:
     trace = Trace(asm_name, embodiment)
     trace.error = {"kind": kind, "message": str(exc)}
-    if getattr(exc, "line", 0):  # a translation error's state line
+    if isinstance(exc, TranslationError) and exc.line:  # the untranslatable state's line
         trace.error["line"] = exc.line
     return trace
 

@@ -197,3 +197,11 @@ def test_workers_are_capped_at_the_cores_and_the_trials():
 
     summary, _ = run_experiment("cross-embodiment", trials=1, workers=48, progress=False)
     assert summary["provenance"]["workers"] <= min(os.cpu_count() or 1, 2)
+
+
+def test_run_names_an_invalid_plans_line_once(tmp_path, capsys):
+    bad = tmp_path / "bad.xml"
+    bad.write_text('<statemachine name="t">\n<state name="a" type="grap"/>\n</statemachine>')
+    assert main(["run", str(bad), "--embodiment", "melfa"]) == 2
+    err = capsys.readouterr().err
+    assert err.count(f"{bad}:2:") == 1 and "unknown state type 'grap'" in err
