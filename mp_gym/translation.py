@@ -186,13 +186,14 @@ def translate(asm: ASM, factory: Factory, bindings: Mapping[str, Vec3] | None = 
     """The embodiment-specific FSM of ``asm`` (raises TranslationError / BindingError)."""
     bindings = check_bindings(asm, bindings or {})
     failure = next((s.name for s in asm.states if s.type == "failure"), None)
+    supported = factory.supported()
     states: dict[str, FsmState] = {}
     for state in asm.states:
         if state.terminal:
             states[state.name] = FsmState(state.name, state.type, None, state.type, (), 0.0)
             continue
         try:
-            states[state.name] = _translated(state, asm, factory, bindings, failure)
+            states[state.name] = _translated(state, asm, factory, bindings, failure, supported)
         except TranslationError as exc:
             exc.line = exc.line or state.line  # the message's FILE:LINE
             raise
@@ -200,10 +201,14 @@ def translate(asm: ASM, factory: Factory, bindings: Mapping[str, Vec3] | None = 
 
 
 def _translated(
-    state: State, asm: ASM, factory: Factory, bindings: Mapping[str, Vec3], failure: str | None
+    state: State,
+    asm: ASM,
+    factory: Factory,
+    bindings: Mapping[str, Vec3],
+    failure: str | None,
+    supported: frozenset[Primitive],
 ) -> FsmState:
     """One non-terminal state's controller, transitions, timeout and event probes."""
-    supported = factory.supported()
     primitive = Primitive(state.type)
     if primitive not in supported:
         raise TranslationError(
