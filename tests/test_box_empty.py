@@ -101,3 +101,81 @@ def test_a_pressed_marker_does_not_sink_through_the_box_bottom():
     centre = u.world.object_pose(u.data, name)[0][2]
     assert floor + 0.009 - centre < 0.002, centre
     env.close()
+
+
+def test_an_object_turning_in_place_rests_and_one_whose_centre_moves_does_not():
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("marker", "sponge"))
+    env.reset(seed=0)
+    u = env.unwrapped
+    adr = u.world.object("marker").qvel_adr
+    u.data.qvel[adr : adr + 6] = (0, 0, 0, 0.0, 0.0, 0.3)  # spinning slowly about z
+    assert u.world.at_rest(u.data, "marker")
+    u.data.qvel[adr : adr + 3] = (0.0, 0.02, 0.0)  # its centre at 2 cm/s
+    assert not u.world.at_rest(u.data, "marker")
+    env.close()
+
+
+def test_a_ball_rolling_in_the_tray_comes_to_rest_there():
+    # rolling resistance (condim 6): with condim 3 a ball set rolling rolls until a lip stops it
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("ball", "sponge"))
+    env.reset(seed=0)
+    u = env.unwrapped
+    tray = u.world.tray
+    _rest(env, "ball", (tray.centre[0] - 0.15, tray.centre[1]))
+    adr = u.world.object("ball").qvel_adr
+    u.data.qvel[adr : adr + 6] = (0.15, 0.0, 0.0, 0.0, 5.0, 0.0)  # rolling along +x
+    settled_in = u.settle(max_time=8.0)
+    assert settled_in < 8.0 and u.world.at_rest(u.data, "ball")
+    assert u.in_tray() == ["ball"] and u.resting_in_tray() == ["ball"]
+    env.close()
+
+
+def test_the_loss_record_tells_an_object_standing_in_the_tray_from_a_lifted_one():
+    from mp_gym.strategies.loop import LossRecord
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("bottle", "sponge"))
+    env.reset(seed=0)
+    u = env.unwrapped
+    tray = u.world.tray
+    record = LossRecord(env)
+    assert record.places() == {"bottle": "box", "sponge": "box"}
+    _rest(env, "bottle", tray.centre[:2])  # standing upright: its centre 0.11 m up
+    _rest(env, "sponge", (0.45, 0.30))
+    assert record.places() == {"bottle": "tray", "sponge": "table"}
+    pos, quat = u.world.object_pose(u.data, "bottle")
+    u.world.set_object_pose(u.data, "bottle", (*pos[:2], 0.30), quat)
+    assert record.places()["bottle"] == "lifted"
+    env.close()
+
+
+class _ScriptedArm:
+    """An Arm whose steps return scripted events (the carry's logic without physics)."""
+
+    def __init__(self, events):
+        from mp_gym.strategies.actions import tray_places
+        from mp_gym.world import Region
+
+        self.places = tray_places(Region("tray", (-0.28, 0.04, 0.004), (0.28, 0.28, 0.03)))
+        self.placed = 0
+        self.steps = []
+        self._events = list(events)
+
+    def next_place(self):
+        return self.places[self.placed % len(self.places)]
+
+    def step(self, **action):
+        self.steps.append(action["primitive"])
+        event = self._events.pop(0)
+        return {"event": event, "events": [event]}
+
+
+def test_a_grasp_lost_on_the_way_ends_the_carry_and_leaves_the_place_free():
+    from mp_gym.strategies.actions import PLACE, TRANSPORT
+    from mp_gym.strategies.loop import carry_and_place
+
+    arm = _ScriptedArm(["grasp_lost"])
+    assert carry_and_place(arm, 30.0) == ["grasp_lost"]
+    assert arm.steps == [TRANSPORT] and arm.placed == 0  # no set-down of an empty hand
+    arm = _ScriptedArm(["success", "success"])
+    carry_and_place(arm, 30.0)
+    assert arm.steps == [TRANSPORT, PLACE] and arm.placed == 1

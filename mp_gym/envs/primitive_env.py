@@ -167,6 +167,21 @@ class PrimitiveEnv(gym.Env):
     def _task_info(self) -> dict[str, Any]:
         return {}
 
+    # -- the referee ------------------------------------------------------------------------------
+
+    def settle(self, max_time: float = 5.0) -> float:
+        """Hold the robot where it is and run the world until every object is at rest
+        (:meth:`~mp_gym.world.WorldInfo.at_rest`) or ``max_time`` simulated seconds have passed;
+        the simulated seconds it took. For a referee that counts where objects rest at the end
+        of a run (a strategy's last release may still be rolling): not an action, no reward."""
+        start = self.plant.time
+        names = self._object_names()
+        while self.plant.time - start < max_time and not all(
+            self.world.at_rest(self.data, n) for n in names
+        ):
+            self.plant.step()
+        return self.plant.time - start
+
     # -- observations ----------------------------------------------------------------------------
 
     def _object_names(self) -> list[str]:

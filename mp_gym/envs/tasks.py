@@ -41,11 +41,6 @@ def _check_objects(names) -> tuple[str, ...]:
     return tuple(names)
 
 
-def _at_rest(env: PrimitiveEnv, name: str) -> bool:
-    info = env.world.object(name)
-    return float(np.abs(env.data.qvel[info.qvel_adr : info.qvel_adr + 6]).max()) < 0.05
-
-
 class BoxEmptyEnv(PrimitiveEnv):
     """Sec. 5.2: empty an open box of 5 unknown objects into the tray, one pick and place each.
 
@@ -128,7 +123,7 @@ class BoxEmptyEnv(PrimitiveEnv):
         """The objects at rest in the tray while the hand holds nothing."""
         if self.factory.detector.stable():
             return []
-        return [n for n in self.in_tray() if _at_rest(self, n)]
+        return [n for n in self.in_tray() if self.world.at_rest(self.data, n)]
 
     def _reward_terms(self, step, primitive: Primitive) -> dict[str, float]:
         terms = super()._reward_terms(step, primitive)
@@ -142,7 +137,7 @@ class BoxEmptyEnv(PrimitiveEnv):
         # can still rocking after its release is judged a step later, not as a failure)
         if self.in_box() or self.factory.detector.stable():
             return False
-        return all(_at_rest(self, n) for n in self._object_names())
+        return all(self.world.at_rest(self.data, n) for n in self._object_names())
 
     def _task_info(self) -> dict[str, Any]:
         left = len(self.in_box())
@@ -334,7 +329,7 @@ class PushPickEnv(PrimitiveEnv):
         self._cleared = self._cleared or cleared
         delivered = (
             self.world.tray.contains(target, xy_only=True)
-            and _at_rest(self, "target")
+            and self.world.at_rest(self.data, "target")
             and not self.factory.detector.stable()
         )
         terms["delivered"] = 1.0 if delivered and not self._delivered else 0.0

@@ -171,6 +171,7 @@ def summarize(results: list[dict], seeds: int | list[int]) -> dict:
         "delivered",
         "stopped",
         "primitives",
+        "settle_s",
         "attempts_by_remaining",
     )
     return {

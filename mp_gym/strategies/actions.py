@@ -177,15 +177,15 @@ class Arm:
         self.u = env.unwrapped
         self.steps = 0
         self.places = tray_places(self.u.world.tray)
-        self.placed = 0  # objects set down in the tray so far: the next goes to the next place
+        #: objects set down in the tray so far (a carry that lost its object sets none down):
+        #: the next goes to the next place
+        self.placed = 0
         #: called ``observer(action, info)`` after every step (a record keeper, not a strategy)
         self.observer = None
 
     def next_place(self) -> tuple[float, float]:
         """Where the next object is set down (the pattern starts again once it is full)."""
-        place = self.places[self.placed % len(self.places)]
-        self.placed += 1
-        return place
+        return self.places[self.placed % len(self.places)]
 
     def step(self, **action) -> dict:
         self.steps += 1

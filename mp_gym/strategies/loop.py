@@ -2,11 +2,14 @@
 
 :func:`empty_box` runs the loop until the strategy is done or the attempt bound is reached, and
 counts the attempts per object removed; :func:`attempt` is one approach, grasp and lift, then the
-delivery to the tray if held (:func:`slide` for a slide off a wall). Ground truth is read for the
-record only (objects remaining per attempt, the box emptied), never to decide an approach.
+delivery to the tray if held (:func:`carry_and_place`; :func:`slide` for a slide off a wall).
+Ground truth is read for the record only (objects remaining per attempt, the box emptied), never
+to decide an approach.
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from mp_gym.envs.spaces import PRIMITIVE_LIST
 from mp_gym.strategies.actions import (
@@ -59,11 +62,26 @@ def attempt(arm: Arm, approach: Approach) -> Outcome:
     lifted = lifted_by(info)
     events = list(info["events"])
     if lifted:
-        for action in deliver(yaw, arm.next_place()):
-            arm.step(**action)
+        events += carry_and_place(arm, yaw)
     arm.open_and_retreat()
     arm.move((*arm.tcp()[:2], TRANSIT_Z), yaw)
     return Outcome(touched=bool(touched), lifted=bool(lifted), contact_z=contact, events=events)
+
+
+def carry_and_place(arm: Arm, yaw: float) -> list[str]:
+    """Carry the held object to the tray's next place and set it down until contact (Eq. 4);
+    the events on the way. A grasp lost on the way (the detector's abstract ``grasp_lost``)
+    ends the carry: there is nothing left to set down, and the place stays free for the next
+    object (one that fell back into the box is tried again; one that fell outside is not
+    delivered)."""
+    events: list[str] = []
+    for action in deliver(yaw, arm.next_place()):
+        info = arm.step(**action)
+        events += info["events"]
+        if info["event"] == "grasp_lost":
+            return events
+    arm.placed += 1
+    return events
 
 
 def slide(arm: Arm, approach: Approach) -> Outcome:
@@ -81,11 +99,21 @@ class LossRecord:
     """The referee's record of where objects were lost: after every step, each object's place
     (``box``, ``tray``, ``lifted``, ``table`` or ``floor``, from the simulator's ground truth) and
     the moves onto the table or the floor, with the primitive during which they happened. For
-    the record only: no strategy reads it."""
+    the record only: no strategy reads it.
+
+    An object is in the box or the tray when its centre is over the inner space and no higher
+    than the rim plus the object's largest half-extent (a bottle standing in the tray is in the
+    tray, one carried above it is lifted); above that it is lifted, below the table top on the
+    floor, else on the table (or a rim)."""
 
     def __init__(self, env) -> None:
         self.u = env.unwrapped
         self.lost: list[dict] = []
+        world = self.u.world
+        self._reach = {
+            name: float(max(np.abs(o.extent_lower).max(), np.abs(o.extent_upper).max()))
+            for name, o in world.objects.items()
+        }
         self._where = self.places()
 
     def places(self) -> dict[str, str]:
@@ -93,13 +121,14 @@ class LossRecord:
         out = {}
         for name in world.objects:
             pos = world.object_pose(data, name)[0]
+            reach = self._reach[name]
             if pos[2] < -0.05:
                 out[name] = "floor"
-            elif world.box.contains(pos, xy_only=True) and pos[2] < world.box.upper[2]:
+            elif world.box.contains(pos, xy_only=True) and pos[2] < world.box.upper[2] + reach:
                 out[name] = "box"
-            elif world.tray.contains(pos, xy_only=True) and pos[2] < 0.10:
+            elif world.tray.contains(pos, xy_only=True) and pos[2] < world.tray.upper[2] + reach:
                 out[name] = "tray"
-            elif pos[2] > 0.10:
+            elif pos[2] > max(world.box.upper[2], world.tray.upper[2]) + reach:
                 out[name] = "lifted"
             else:
                 out[name] = "table"
@@ -123,11 +152,11 @@ def empty_box(
     Returns per run: ``attempts_by_remaining`` (objects in the box when the attempts were made ->
     attempts until that number dropped), ``attempts``, ``emptied``, ``stopped`` (why it ended:
     ``strategy_done``, ``strategy_gave_up`` (:attr:`Strategy.gave_up`), ``attempt_bound`` or
-    ``primitive_bound``),
-    ``delivered`` (at rest in the tray), ``primitives``, ``lost`` (objects that came onto the
-    table or the floor, when and from where: :class:`LossRecord`) and ``ends`` (where each
-    object ended). The record reads the ground truth; the strategy does not (but for the
-    random-blind "person").
+    ``primitive_bound``), ``delivered`` (at rest in the tray, counted once the world has settled:
+    ``PrimitiveEnv.settle``, which took ``settle_s`` simulated seconds), ``primitives``, ``lost``
+    (objects that came onto the table or the floor, when and from where: :class:`LossRecord`)
+    and ``ends`` (where each object ended). The record reads the ground truth; the strategy does
+    not (but for the random-blind "person").
     """
     u = env.unwrapped
     arm = Arm(env)
@@ -159,6 +188,8 @@ def empty_box(
         if now < remaining:
             counts[remaining] = current  # levels skipped at once (two objects out) get none
             remaining, current = now, 0
+    # the referee counts once the world is still: the last release may still be rolling
+    settle_s = u.settle()
     return {
         "attempts_by_remaining": {str(k): v for k, v in sorted(counts.items(), reverse=True)},
         "attempts": attempts,
@@ -170,4 +201,5 @@ def empty_box(
         "slides": slides,
         "lost": record.lost,
         "ends": record.places(),
+        "settle_s": round(settle_s, 3),
     }

@@ -12,6 +12,11 @@ import numpy as np
 
 from mp_gym.errors import UnknownNameError, choices
 
+#: An object whose centre moves slower than this (m/s) stays where it is: it is at rest. Its
+#: turning is not bounded: a marker spinning slowly in place or a ball rolling at a few mm/s in
+#: the tray rests there (a bound on every velocity component counted them as moving).
+REST_SPEED = 0.01
+
 
 @dataclass(frozen=True)
 class Region:
@@ -97,6 +102,12 @@ class WorldInfo:
         """World position and quaternion ``(w, x, y, z)`` of an object's body (copies)."""
         adr = self.object(name).qpos_adr
         return data.qpos[adr : adr + 3].copy(), data.qpos[adr + 3 : adr + 7].copy()
+
+    def at_rest(self, data: mujoco.MjData, name: str) -> bool:
+        """Whether the object's centre moves slower than :data:`REST_SPEED`."""
+        adr = self.object(name).qvel_adr
+        v = data.qvel[adr : adr + 3]
+        return float(v @ v) < REST_SPEED**2
 
     def set_object_pose(
         self,

@@ -30,8 +30,8 @@ def place_objects_in_box(
     other objects' footprints; it is dropped from 2 mm above the box floor. When the floor is
     too full, an object starts clear above the ones under it and falls onto them (a cluttered
     box, as in the paper's box emptying). Then the world runs ``settle_steps`` physics steps
-    (the robot holds its controls); objects still moving then (a ball rolls for ever on
-    condim-3 contacts) are stopped, by zeroing their velocities as part of the reset, and settle
+    (the robot holds its controls); objects still moving then (a ball slowed only by its
+    rolling friction) are stopped, by zeroing their velocities as part of the reset, and settle
     again, up to 3 times. A sample whose objects do not end inside the box and at rest is drawn
     again. Objects not named stay put.
 
@@ -50,14 +50,14 @@ def place_objects_in_box(
         for _ in range(settle_steps):
             mujoco.mj_step(model, data)
         for _ in range(3):
-            if all(_at_rest(data, o) for o in objs):
+            if all(info.at_rest(data, o.name) for o in objs):
                 break
-            # condim-3 contacts have no rolling resistance: a ball would roll for ever
+            # rolling friction stops a ball only slowly: stop what still moves
             for obj in objs:
                 data.qvel[obj.qvel_adr : obj.qvel_adr + 6] = 0.0
             for _ in range(settle_steps // 3):
                 mujoco.mj_step(model, data)
-        if all(_at_rest(data, o) and _inside(data, o, region) for o in objs):
+        if all(info.at_rest(data, o.name) and _inside(data, o, region) for o in objs):
             return
     raise ParameterError(
         f"place_objects_in_box: could not place {list(names)} inside the box "
@@ -147,10 +147,6 @@ def _apart(a: np.ndarray, b: np.ndarray, gap: float) -> bool:
             if pa.min() >= pb.max() + gap or pb.min() >= pa.max() + gap:
                 return True
     return False
-
-
-def _at_rest(data: mujoco.MjData, obj: ObjectInfo) -> bool:
-    return bool(np.linalg.norm(data.qvel[obj.qvel_adr : obj.qvel_adr + 6]) < 0.05)
 
 
 def _inside(data: mujoco.MjData, obj: ObjectInfo, region: Region) -> bool:

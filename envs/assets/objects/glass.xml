@@ -3,8 +3,8 @@
   <worldbody>
     <body name="glass" pos="0 0 0.05">
       <freejoint name="glass_free"/>
-      <geom name="glass_base" type="cylinder" size="0.027 0.006" pos="0 0 -0.044" mass="0.08" condim="3" friction="0.5 0.005 0.0001" rgba="0.7 0.85 0.9 1"/>
-      <geom name="glass_body" type="cylinder" size="0.028 0.044" pos="0 0 0.006" mass="0.12" condim="3" friction="0.5 0.005 0.0001" rgba="0.7 0.85 0.9 0.6"/>
+      <geom name="glass_base" type="cylinder" size="0.027 0.006" pos="0 0 -0.044" mass="0.08" condim="6" friction="0.5 0.005 0.0001" rgba="0.7 0.85 0.9 1"/>
+      <geom name="glass_body" type="cylinder" size="0.028 0.044" pos="0 0 0.006" mass="0.12" condim="6" friction="0.5 0.005 0.0001" rgba="0.7 0.85 0.9 0.6"/>
       <site name="glass_centre" pos="0 0 0" size="0.005" rgba="1 0 0 0.5" group="4"/>
     </body>
   </worldbody>
