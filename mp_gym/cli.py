@@ -58,6 +58,13 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _embodiment_of(env_id: str) -> str:
+    from mp_gym import embodiments
+
+    by_part = {embodiments.env_name(n): n for n in embodiments.names()}
+    return by_part.get(env_id.split("-")[1], "")
+
+
 def _cmd_list(args: argparse.Namespace) -> int:
     from mp_gym import embodiments
     from mp_gym.envs.registration import ENV_IDS
@@ -72,8 +79,11 @@ def _cmd_list(args: argparse.Namespace) -> int:
     print("events:      " + ", ".join(e.value for e in Event))
     print("movements:   " + ", ".join(m.value for m in Movement))
     print("preshapes:   " + ", ".join(p.value for p in Preshape))
-    print("embodiments: " + ", ".join(embodiments.names()))
-    print("environments: " + ", ".join(ENV_IDS))
+    refused = embodiments.refused()
+    print("embodiments: " + ", ".join(n for n in embodiments.names() if n not in refused))
+    for why in refused.values():
+        print(f"  refused: {why}")
+    print("environments: " + ", ".join(i for i in ENV_IDS if _embodiment_of(i) not in refused))
     print("library ASMs:")
     for path in library_asms():
         print(f"  {path.name}")
@@ -313,7 +323,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="execute an ASM on an embodiment in physics")
     run.add_argument("file", metavar="FILE")
-    run.add_argument("--embodiment", metavar="NAME", required=True, help="tombatossals or melfa")
+    run.add_argument("--embodiment", metavar="NAME", required=True, help="an installed robot (mp-gym list): tombatossals, melfa, a plugin's")
     run.add_argument(
         "--scene", metavar="NAME", help="a registered task scene instead of the ASM's <environment>"
     )

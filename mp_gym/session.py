@@ -15,7 +15,6 @@ import mujoco
 import numpy as np
 
 from mp_gym import embodiments
-from mp_gym.paths import asset_path
 from mp_gym.robot.plant import RobotPlant
 from mp_gym.robot.robot import Robot, SensorNoise
 from mp_gym.robot.spec import CONTROL_PERIOD
@@ -90,7 +89,7 @@ def make_session(
     """
     spec = embodiments.module(embodiment).SPEC
     model, info = build_world(
-        asset_path(spec.scene_xml), objects, box=box, tray=tray, primitives=primitives
+        embodiments.scene_path(spec), objects, box=box, tray=tray, primitives=primitives
     )
     data = mujoco.MjData(model)
     go_home(model, data, spec.home_key)

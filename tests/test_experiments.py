@@ -252,7 +252,7 @@ def test_cross_embodiment_summary_of_canned_runs():
             "verified": bool(r),
         }
         for s in (0, 1)
-        for e in cross_embodiment.EMBODIMENTS
+        for e in ("tombatossals", "melfa")
         for r in range(3)
     ]
     summary = cross_embodiment.summarize(runs, [0, 1])

@@ -69,7 +69,8 @@ class PrimitiveEnv(gym.Env):
     """Base environment over one embodiment. See the task classes for their specs.
 
     Args:
-        embodiment: ``"tombatossals"`` or ``"melfa"``.
+        embodiment: an installed embodiment (:func:`mp_gym.embodiments.names`: ``"tombatossals"``,
+            ``"melfa"``, a plugin's).
         observation_mode: ``"state"`` (proprioception, F/T, tactile, last event, object poses),
             ``"blind"`` (no object poses), ``"depth"`` (blind + the depth image).
         render_mode: ``"rgb_array"`` or ``"human"`` (a window: on a machine without a display it

@@ -1,5 +1,6 @@
-"""Registration of the environments: one flat list, string entry points, so that importing
-mp_gym stays cheap (no MuJoCo until an env is made)."""
+"""Registration of the environments: every task on every declared embodiment (the plugins of
+:mod:`mp_gym.embodiments`), string entry points, so that importing mp_gym stays cheap (no MuJoCo
+until an env is made; a broken plugin's IDs are refused then, with the plugin's problem)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from dataclasses import dataclass
 
 import gymnasium
 
-_ROBOTS = {"Tombatossals": "tombatossals", "Melfa": "melfa"}
+from mp_gym import embodiments
 
 
 @dataclass(frozen=True)
@@ -28,16 +29,23 @@ TASKS = {
     "PushPick": Task("mp_gym.envs.tasks:PushPickEnv", 20, "push_pick"),
 }
 
-ENV_IDS = tuple(f"{task}-{robot}-v0" for task in TASKS for robot in _ROBOTS)
+
+def env_id(task: str, embodiment: str) -> str:
+    """``BoxEmpty`` on ``tombatossals``: ``BoxEmpty-Tombatossals-v0``."""
+    return f"{task}-{embodiments.env_name(embodiment)}-v0"
+
+
+#: Every registered env ID: the tasks on each embodiment declared when mp_gym was imported.
+ENV_IDS = tuple(env_id(task, e) for task in TASKS for e in embodiments.names())
 
 
 def register_envs() -> None:
     for task_name, task in TASKS.items():
-        for robot, embodiment in _ROBOTS.items():
-            env_id = f"{task_name}-{robot}-v0"
-            if env_id not in gymnasium.registry:
+        for embodiment in embodiments.names():
+            name = env_id(task_name, embodiment)
+            if name not in gymnasium.registry:
                 gymnasium.register(
-                    id=env_id,
+                    id=name,
                     entry_point=task.entry_point,
                     max_episode_steps=task.max_episode_steps,
                     kwargs={"embodiment": embodiment},

@@ -1,5 +1,5 @@
 """Sec. 5.3 (Fig. 18-19): the same two ASM files, push an object away (a) and pick and place (b),
-run unchanged on both robots.
+run unchanged on every installed robot (the paper's two, and any plugin's).
 
 A run executes ``asm/push_away.xml`` then ``asm/pick_and_place.xml`` on one embodiment, each in the
 world its ``<environment>`` describes, with the run's seed moving the real objects up to 1 cm off
@@ -21,13 +21,19 @@ from mp_gym.experiments.stats import fmt, rounded, wilson
 NAME = "cross-embodiment"
 DEFAULT_TRIALS = 10  # runs per embodiment (the paper showed one of each; 10 is our bar)
 ASMS = ("push_away.xml", "pick_and_place.xml")
-EMBODIMENTS = ("tombatossals", "melfa")
+
+
+def robots() -> tuple[str, ...]:
+    """The embodiments the ASMs run on: every installed one that loads (a plugin's too)."""
+    from mp_gym import embodiments
+
+    return embodiments.usable()
 
 
 def trial_specs(trials: int, seed: int) -> list[dict]:
     return [
         {"embodiment": e, "run": r, "seed": int(seed) * 1000 + r, "experiment_seed": int(seed)}
-        for e in EMBODIMENTS
+        for e in robots()
         for r in range(trials)
     ]
 
@@ -86,7 +92,7 @@ def summarize(results: list[dict], seeds: int | list[int]) -> dict:
     """The JSON document of ``results`` (the runs of every seed in ``seeds``, pooled)."""
     seeds = seed_list(seeds)
     by = {}
-    for embodiment in EMBODIMENTS:
+    for embodiment in dict.fromkeys(r["embodiment"] for r in results):
         rows = [r for r in results if r["embodiment"] == embodiment]
         counts = _counts(rows)
         n = counts["runs"]
@@ -122,7 +128,7 @@ def summarize(results: list[dict], seeds: int | list[int]) -> dict:
 
 def write_report(summary: dict, out_dir: Path) -> list[Path]:
     lines = [
-        "# Cross-embodiment (Sec. 5.3): the same ASM files on both robots",
+        "# Cross-embodiment (Sec. 5.3): the same ASM files on every robot",
         "",
         f"ASMs: {', '.join(summary['asms'])} (unchanged); seeds "
         f"{', '.join(map(str, summary.get('seeds', [summary.get('seed')])))}. "

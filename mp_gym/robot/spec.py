@@ -42,7 +42,8 @@ class RobotSpec:
 
     Attributes:
         name: embodiment name (``tombatossals``, ``melfa``).
-        scene_xml: path of ``scene.xml`` relative to ``envs/assets``.
+        scene_xml: path of ``scene.xml``: relative to mp-gym's ``envs/assets`` (the built-in
+            robots) or absolute (a plugin's own MJCF folder).
         arm_joints / arm_actuators: the arm's hinge joints and their position servos, base first.
         tcp_site / wrist_site: tool centre point and F/T frame.
         force_sensor / torque_sensor: wrist F/T sensor names, ``None`` where absent.
