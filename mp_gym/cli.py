@@ -228,6 +228,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         ("--out", args.out),
         ("--backend", backend),
         ("--address", args.address),
+        ("--embodiment", args.embodiment),
     ):
         if value is not None:
             argv += [flag, str(value)]
@@ -246,6 +247,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
             address=args.address,
             progress=not args.quiet,
             command=shlex.join(argv),
+            embodiment=args.embodiment,
         )
         for path in files:
             print(f"wrote {path}")
@@ -323,7 +325,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="execute an ASM on an embodiment in physics")
     run.add_argument("file", metavar="FILE")
-    run.add_argument("--embodiment", metavar="NAME", required=True, help="an installed robot (mp-gym list): tombatossals, melfa, a plugin's")
+    run.add_argument(
+        "--embodiment",
+        metavar="NAME",
+        required=True,
+        help="an installed robot (mp-gym list): tombatossals, melfa, a plugin's",
+    )
     run.add_argument(
         "--scene", metavar="NAME", help="a registered task scene instead of the ASM's <environment>"
     )
@@ -418,6 +425,11 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("--backend", choices=("local", "ray"), default="local")
     exp.add_argument("--address", metavar="ADDR", help="Ray cluster address (--backend ray)")
     exp.add_argument("--quiet", action="store_true", help="no progress bar")
+    exp.add_argument(
+        "--embodiment",
+        metavar="NAME",
+        help="grasp-robustness on another installed robot (default: Tombatossals, the paper's)",
+    )
     exp.set_defaults(func=_cmd_experiment)
 
     bench = sub.add_parser("bench", help="physics steps/s of env.step against raw mj_step")

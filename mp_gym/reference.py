@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 
+from mp_gym import embodiments
 from mp_gym.envs import ENV_IDS
 from mp_gym.wrappers import VisionProposal
 
@@ -83,8 +84,10 @@ def _vision_proposal_section() -> list[str]:
 def markdown() -> str:
     """The whole reference, as ``docs/observations.md`` holds it."""
     lines = [_HEAD]
+    # the built-in robots' IDs: a plugin robot's entries are laid out the same way, from its spec
     for env_id in ENV_IDS:
-        lines += _env_section(env_id)
+        if gym.spec(env_id).kwargs["embodiment"] in embodiments.BUILTIN:
+            lines += _env_section(env_id)
     lines += _vision_proposal_section()
     lines += ["## Version history", "", *(f"- {h}" for h in HISTORY), ""]
     return "\n".join(lines)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import mp_gym  # noqa: F401  (registers the envs)
-from mp_gym import reference
+from mp_gym import embodiments, reference
 from mp_gym.envs import ENV_IDS
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,8 +31,9 @@ def _slices(entries):
 @pytest.mark.parametrize("env_id", ENV_IDS)
 @pytest.mark.parametrize("mode", ["state", "blind", "depth"])
 def test_each_entry_is_where_the_reference_says(env_id, mode):
-    if mode == "depth" and env_id.endswith("Melfa-v0"):
-        pytest.skip("Melfa has no depth camera")
+    robot = gym.spec(env_id).kwargs["embodiment"]
+    if mode == "depth" and "depth_camera" not in embodiments.module(robot).SPEC.capabilities:
+        pytest.skip(f"{robot} has no depth camera")
     env = gym.make(env_id, observation_mode=mode)
     obs, _ = env.reset(seed=1)
     u = env.unwrapped

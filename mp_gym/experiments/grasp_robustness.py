@@ -15,6 +15,11 @@ the table. Both controllers see the same seeds, so the same object poses and the
 
 Every success rate carries its 95 % Wilson score interval (``ci95``); several experiment seeds
 (``--seeds 0,1,2``) pool their trials, and ``per_seed`` keeps each seed's rate.
+
+``--embodiment NAME`` runs it on another robot's ``GraspRobustness-<Robot>-v0``: all four
+conditions where its factory offers the naive grasp too (the ``grasp_controller`` option), else
+the grasp its factory maps ``grasp`` to, with and without the error (``robust``,
+``robust+error``).
 """
 
 from __future__ import annotations
@@ -29,6 +34,8 @@ from mp_gym.experiments.stats import fmt, rounded, wilson
 NAME = "grasp-robustness"
 DEFAULT_TRIALS = 10  # trials per object per condition: 10 x 10 x 4 = 400 (the paper's Table 4)
 CONDITIONS = ("naive", "robust", "naive+error", "robust+error")
+#: The paper's robot (Sec. 5.1: Tombatossals, the robust grasp of Sec. 4.1 against a naive one).
+DEFAULT_EMBODIMENT = "tombatossals"
 ERROR = {"position_m": 0.05, "rotation_deg": 15}
 LIFT = 0.18  # m of transport straight up after the grasp
 #: Table 4 of the paper (100 attempts per condition).
@@ -46,18 +53,31 @@ def _objects() -> tuple[str, ...]:
     return HOUSEHOLD
 
 
-def trial_specs(trials: int, seed: int, objects=None) -> list[dict]:
+def conditions_for(embodiment: str) -> tuple[str, ...]:
+    """All four conditions where the embodiment's factory has the naive grasp too (its
+    ``grasp_controller`` option), else its own grasp with and without the error."""
+    from mp_gym import embodiments
+
+    if "grasp_controller" in embodiments.module(embodiment).Factory.OPTIONS:
+        return CONDITIONS
+    return ("robust", "robust+error")
+
+
+def trial_specs(
+    trials: int, seed: int, objects=None, embodiment: str = DEFAULT_EMBODIMENT
+) -> list[dict]:
     """One spec per (condition, object, trial); the episode seed depends on the object and the
     trial only, so every condition pair meets the same object poses (and, with error, the same
     perturbations)."""
     objects = tuple(objects) if objects is not None else _objects()
     specs = []
-    for condition in CONDITIONS:
+    for condition in conditions_for(embodiment):
         for k, obj in enumerate(objects):
             for t in range(trials):
                 specs.append(
                     {
                         "condition": condition,
+                        "embodiment": embodiment,
                         "object": obj,
                         "trial": t,
                         "seed": int(seed) * 100_000 + k * 1000 + t,
@@ -85,16 +105,19 @@ def run_trial(spec: dict) -> dict:
     import gymnasium as gym
 
     import mp_gym  # noqa: F401  (registers the environments)
+    from mp_gym.envs.registration import env_id
     from mp_gym.envs.spaces import MAX_TILT_DEG, MAX_YAW_DEG, to_normalised
 
     condition = spec["condition"]
-    controller = condition.split("+")[0]
+    embodiment = spec.get("embodiment", DEFAULT_EMBODIMENT)
     error = (ERROR["position_m"], ERROR["rotation_deg"]) if condition.endswith("+error") else None
+    # the controller is chosen where the factory offers the naive grasp too; else its own grasp
+    choose = len(conditions_for(embodiment)) == len(CONDITIONS)
     env = gym.make(
-        "GraspRobustness-Tombatossals-v0",
+        env_id("GraspRobustness", embodiment),
         object=spec["object"],
         approach_error=error,
-        grasp_controller=controller,
+        **({"grasp_controller": condition.split("+")[0]} if choose else {}),
     )
     try:
         _, info = env.reset(seed=spec["seed"])
@@ -140,8 +163,9 @@ def summarize(results: list[dict], seeds: int | list[int]) -> dict:
     """The JSON document of ``results`` (the trials of every seed in ``seeds``, pooled)."""
     seeds = seed_list(seeds)
     objects = list(dict.fromkeys(r["object"] for r in results))
+    embodiment = results[0].get("embodiment", DEFAULT_EMBODIMENT) if results else DEFAULT_EMBODIMENT
     conditions = {}
-    for condition in CONDITIONS:
+    for condition in [c for c in CONDITIONS if any(r["condition"] == c for r in results)]:
         rows = [r for r in results if r["condition"] == condition]
         conditions[condition] = {
             **_count(rows),
@@ -159,13 +183,17 @@ def summarize(results: list[dict], seeds: int | list[int]) -> dict:
             return "- %"
         return f"{100.0 * entry['rate']:.0f} % {fmt(entry['ci95'], 0, scale=100.0)}"
 
+    from mp_gym.embodiments import env_name
+
     where = f", seeds {','.join(map(str, seeds))}" if len(seeds) > 1 else ""
+    rates = ", ".join(f"{c.replace('+', ' + ')} {rate(c)}" for c in conditions)
+    paper = " / ".join(str(PAPER[c]["success"]) for c in conditions)
     headline = (
-        f"Tombatossals, {len(objects)} objects{where}: naive {rate('naive')}, robust "
-        f"{rate('robust')}, naive + error {rate('naive+error')}, robust + error "
-        f"{rate('robust+error')} (95 % intervals; paper: 88 / 99 / 19 / 59 %)"
+        f"{env_name(embodiment)}, {len(objects)} objects{where}: {rates} "
+        f"(95 % intervals; paper: {paper} %)"
     )
     return {
+        "embodiment": embodiment,
         "conditions": conditions,
         "error": dict(ERROR),
         "seeds": seeds,
@@ -192,7 +220,7 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
         "| condition | stable grasps | failures | success [95 % Wilson interval] | paper |",
         "|---|---|---|---|---|",
     ]
-    for c in CONDITIONS:
+    for c in conditions:
         s, n = conditions[c]["success"], conditions[c]["trials"]
         p = summary["paper"][c]
         pct = 100.0 * s / n if n else 0.0
@@ -200,22 +228,22 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
         lines.append(f"| {c} | {s} | {n - s} | {pct:.0f} % {ci} | {p['success']} % |")
     if len(seeds) > 1:
         lines += ["", "Per seed (stable grasps / trials):", ""]
-        lines.append("| seed | " + " | ".join(CONDITIONS) + " |")
-        lines.append("|---|" + "---|" * len(CONDITIONS))
+        lines.append("| seed | " + " | ".join(conditions) + " |")
+        lines.append("|---|" + "---|" * len(conditions))
         for seed in map(str, seeds):
             cells = []
-            for c in CONDITIONS:
+            for c in conditions:
                 t = conditions[c].get("per_seed", {}).get(seed)
                 cells.append(f"{t['success']}/{t['trials']}" if t else "-")
             lines.append(f"| {seed} | " + " | ".join(cells) + " |")
     lines += ["", "Per object (stable grasps / trials):", ""]
-    lines.append("| object | " + " | ".join(CONDITIONS) + " |")
-    lines.append("|---|" + "---|" * len(CONDITIONS))
+    lines.append("| object | " + " | ".join(conditions) + " |")
+    lines.append("|---|" + "---|" * len(conditions))
     for obj in objects:
         cells = [
             f"{conditions[c]['per_object'][obj]['success']}/"
             f"{conditions[c]['per_object'][obj]['trials']}"
-            for c in CONDITIONS
+            for c in conditions
         ]
         lines.append(f"| {obj} | " + " | ".join(cells) + " |")
     md = out_dir / "grasp_robustness.md"
@@ -237,6 +265,8 @@ def write_report(summary: dict, out_dir: Path) -> list[Path]:
         strict=True,
     ):
         for offset, cond, colour in ((-0.2, naive, "tab:blue"), (0.2, robust, "tab:red")):
+            if cond not in conditions:  # a robot with only its own grasp: its bars alone
+                continue
             po = conditions[cond]["per_object"]
             values = [po[o]["success"] for o in objects]
             ax.bar(x + offset, values, 0.4, color=colour, label=cond)

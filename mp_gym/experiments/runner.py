@@ -197,6 +197,7 @@ def run_experiment(
     address: str | None = None,
     progress: bool = True,
     command: str | None = None,
+    embodiment: str | None = None,
 ) -> tuple[dict, list[Path]]:
     """Run experiment ``name``; returns its summary and the files written (none without ``out``).
 
@@ -208,6 +209,8 @@ def run_experiment(
             process.
         backend: ``"local"`` (processes) or ``"ray"`` (``address`` of a cluster, or a local one).
         command: what ran it, for the provenance (default: this Python call).
+        embodiment: the robot, for an experiment that takes one (grasp-robustness: its
+            ``trial_specs`` has an ``embodiment`` argument); None: the experiment's own.
 
     Everything is checked (name, trials, seeds, backend, ``out``) before the first trial runs.
     """
@@ -226,7 +229,19 @@ def run_experiment(
             f"seeds={seed_values}, workers={workers}, out={None if out is None else str(out)!r}, "
             f"backend={backend!r})"
         )
-    specs = [spec for s in seed_values for spec in module.trial_specs(n, s)]
+    options = {}
+    if embodiment is not None:
+        import inspect
+
+        from mp_gym import embodiments
+
+        if "embodiment" not in inspect.signature(module.trial_specs).parameters:
+            raise MpGymError(
+                f"--embodiment: {name} runs on its own robots; it applies to grasp-robustness"
+            )
+        embodiments.module(embodiment)  # an unknown or broken robot: its error, before any work
+        options["embodiment"] = embodiment
+    specs = [spec for s in seed_values for spec in module.trial_specs(n, s, **options)]
     _check_distinct(specs)
     order = _schedule(module, specs)
     cores = os.cpu_count() or 1
