@@ -33,7 +33,9 @@ def test_cross_embodiment_small_run_writes_its_schema(tmp_path):
     assert set(data["provenance"]) >= PROVENANCE and data["provenance"]["seeds"] == [0]
     assert data["seeds"] == [0] and data["seed"] == 0
     assert all("wall_s" not in r for r in data["runs"])
-    assert len(data["timing"]["trial_wall_s"]) == 2
+    # one run per installed robot (the plugin's too)
+    assert list(data["embodiments"]) == list(cross_embodiment.robots())
+    assert len(data["timing"]["trial_wall_s"]) == len(cross_embodiment.robots())
     # one worker: the same JSON but for provenance and timing
     again, _ = run_experiment("cross-embodiment", trials=1, workers=1, progress=False)
     assert _deterministic(json.loads(json.dumps(again))) == _deterministic(data)

@@ -144,7 +144,9 @@ def test_a_plugin_robot_gets_env_ids_the_cli_and_refusals_in_the_listing(install
     listing = _run(installed, "-m", "mp_gym.cli", "list")
     assert listing.returncode == 0, listing.stderr
     line = next(x for x in listing.stdout.splitlines() if x.startswith("embodiments: "))
-    assert line.split(": ")[1].split(", ") == ["tombatossals", "melfa", "melfa_twin"]
+    listed = line.split(": ")[1].split(", ")
+    assert listed[:2] == ["tombatossals", "melfa"] and "melfa_twin" in listed
+    assert not {n for n, (_, why) in PLUGINS.items() if why} & set(listed)
     refusals = [x.strip() for x in listing.stdout.splitlines() if "refused:" in x]
     assert len(refusals) == len(PLUGINS) - 1
     assert "PushPick-MelfaTwin-v0" in listing.stdout and "NoSpec" not in listing.stdout
