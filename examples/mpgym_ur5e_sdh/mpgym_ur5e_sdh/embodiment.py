@@ -30,9 +30,13 @@ SCENE = Path(__file__).resolve().parent / "assets" / "ur5e_sdh" / "scene.xml"
 #: times); its own budget ends 1 s earlier.
 ROBUST_GRASP_TIMEOUT = 25.0
 #: Proximal joint angles (rad; the distal joints follow at 1.2 rad more, the model's curl
-#: synergy): open, the proximal links turned 0.45 outwards, about 100 mm between the fingertip
-#: pads; hook, the fingers folded in (the hook that presses an object's top, slide).
-_OPEN = -0.45
+#: synergy). Grasp preshapes: the proximal links turned 0.45 outwards, 113 mm between the
+#: fingertip pads. Open: turned 0.6 outwards, so the distal links hang straight down, a paddle
+#: that pushes an object square on (the grasp preshape's inclined fingertips pressed a pushed box
+#: down into the table, up to the 40 N collision limit). Hook: the fingers folded in (the hook
+#: that presses an object's top, slide).
+_GRASP = -0.45
+_OPEN = -0.6
 _HOOK = 0.37
 _SPREAD_SPHERICAL = math.radians(60.0)  # SDH2 "centrical": fingers 120 degrees apart
 
@@ -68,9 +72,9 @@ SPEC = RobotSpec(
     hand_kind="three_finger",
     preshapes={
         Preshape.OPEN: _shape(0.0, _OPEN),
-        Preshape.PARALLEL: _shape(0.0, _OPEN),
-        Preshape.CYLINDRICAL: _shape(0.0, _OPEN),
-        Preshape.SPHERICAL: _shape(_SPREAD_SPHERICAL, _OPEN),
+        Preshape.PARALLEL: _shape(0.0, _GRASP),
+        Preshape.CYLINDRICAL: _shape(0.0, _GRASP),
+        Preshape.SPHERICAL: _shape(_SPREAD_SPHERICAL, _GRASP),
         Preshape.HOOK: _shape(0.0, _HOOK),
     },
     depth_camera=None,
@@ -94,8 +98,8 @@ class Factory(BaseFactory):
 
         return {
             Primitive.MOVE: ("transport", transport("transport")),
-            # pushed with the fingers folded (a fist): the open fingertips reach below a low push
-            Primitive.PUSH: ("transport", transport("transport", Preshape.HOOK)),
+            # the open hand's straight distal links: a paddle
+            Primitive.PUSH: ("transport", transport("transport", Preshape.OPEN)),
             Primitive.TRANSPORT: ("transport", transport("transport")),
             Primitive.PLACE: ("place", lambda s: build_place(self.robot, s)),
             Primitive.SLIDE: ("slide", lambda s: build_slide(self.robot, s)),

@@ -53,7 +53,7 @@ def test_the_open_hand_takes_the_widest_household_object(home):
     f1 = data.site("touch_f1_0").xpos - tcp
     assert f1[0] - thumb[0] > 0.060 + 0.03  # 60 mm objects with room either side
     tip = data.site("touch_thumb_4").xpos - tcp
-    assert -0.045 < tip[2] < -0.025  # the open fingertips a few cm below the tcp
+    assert -0.045 < tip[2] < -0.015  # the open fingertips a few cm below the tcp
 
 
 def test_the_library_plans_translate_and_a_grasp_lifts():

@@ -253,8 +253,8 @@
 
   <keyframe>
     <!-- tcp 0.30 m above the table centre, pointing down, tcp x along world +x, hand open
-         (proximal -0.45 rad, distal 0.75 rad) -->
-    <key name="home" qpos="-0.315 -1.7577 1.6622 -1.4752 -1.5708 -1.8858  0 -0.45 0.75  0 -0.45 0.75  -0.45 0.75"
-         ctrl="-0.315 -1.7577 1.6622 -1.4752 -1.5708 -1.8858  -0.45 -0.45 -0.45  0"/>
+         (proximal -0.6 rad, distal 0.6 rad: the distal links straight down) -->
+    <key name="home" qpos="-0.315 -1.7577 1.6622 -1.4752 -1.5708 -1.8858  0 -0.6 0.6  0 -0.6 0.6  -0.6 0.6"
+         ctrl="-0.315 -1.7577 1.6622 -1.4752 -1.5708 -1.8858  -0.6 -0.6 -0.6  0"/>
   </keyframe>
 </mujoco>
