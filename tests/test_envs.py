@@ -22,11 +22,13 @@ ALLOWED = (
 )
 
 
-def test_six_ids_registered_and_reachable_by_module_prefix():
+def test_every_task_on_every_robot_is_registered_and_reachable_by_module_prefix():
+    from mp_gym import embodiments
+
+    robots = [embodiments.env_name(n) for n in embodiments.names()]
+    assert robots[:2] == ["Tombatossals", "Melfa"]  # the built-in two, then the plugins
     assert set(ENV_IDS) == {
-        f"{t}-{r}-v0"
-        for t in ("BoxEmpty", "GraspRobustness", "PushPick")
-        for r in ("Tombatossals", "Melfa")
+        f"{t}-{r}-v0" for t in ("BoxEmpty", "GraspRobustness", "PushPick") for r in robots
     }
     env = gym.make("mp_gym:GraspRobustness-Melfa-v0")
     assert env.spec.max_episode_steps == 8
