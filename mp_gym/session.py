@@ -88,9 +88,7 @@ def make_session(
     noise streams are those of the seed mixed with N.
     """
     spec = embodiments.module(embodiment).SPEC
-    model, info = build_world(
-        embodiments.scene_path(spec), objects, box=box, tray=tray, primitives=primitives
-    )
+    model, info = build_world(spec.scene_path(), objects, box=box, tray=tray, primitives=primitives)
     data = mujoco.MjData(model)
     go_home(model, data, spec.home_key)
     seq = seed_sequence(seed)

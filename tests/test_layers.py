@@ -75,10 +75,18 @@ MAY_IMPORT = {
         "world",
     },
     # experiments, tools and the front doors
-    "experiments": {"envs", "errors", "paths", "provenance", "rollout", "strategies"},
+    "experiments": {
+        "embodiments",
+        "envs",
+        "errors",
+        "paths",
+        "provenance",
+        "rollout",
+        "strategies",
+    },
     "bench": {"envs", "experiments", "mujoco", "robot"},
     "draw": {"asm", "errors", "recording", "vocabulary"},
-    "reference": {"envs", "wrappers"},
+    "reference": {"embodiments", "envs", "wrappers"},
     "cli": {
         "asm",
         "bench",

@@ -55,8 +55,10 @@ def test_object_follows_the_conventions(kind: str) -> None:
     assert model.njnt == 1 and int(model.jnt_type[0]) == int(mujoco.mjtJoint.mjJNT_FREE)
     assert model.site(f"{kind}_centre").bodyid[0] == body.id
     assert model.body_subtreemass[body.id] == pytest.approx(MASSES[kind], rel=1e-6)
+    # rolling and torsional friction (condim 6) on the objects that roll
+    rolls = kind in ("ball", "bottle", "can", "glass", "marker", "mug")
     for g in range(model.ngeom):
-        assert model.geom_condim[g] == 3
+        assert model.geom_condim[g] == (6 if rolls else 3)
         assert model.geom_friction[g] == pytest.approx([0.5, 0.005, 0.0001])
 
 

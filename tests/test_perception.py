@@ -33,7 +33,7 @@ def test_vision_segments_find_the_five_objects():
     it (within 3 cm), and nearly every segment lies on an object (an object split in two still
     gets grasped; a segment between two merged objects or on a wall wastes an attempt)."""
     found = segments = on_object = 0
-    seeds = (0, 1, 2, 3)
+    seeds = tuple(range(8))
     for seed in seeds:
         env = gym.make("BoxEmpty-Tombatossals-v0", object_seed=seed)
         env.reset(seed=seed)
@@ -46,9 +46,11 @@ def test_vision_segments_find_the_five_objects():
         found += sum(any(np.linalg.norm(c - p) < 0.03 for c in centres) for p in truth)
         on_object += sum(any(np.linalg.norm(c - p) < 0.05 for p in truth) for c in centres)
         segments += len(centres)
-    # measured over 12 boxes and 3 depth-noise draws: 163 of 180 objects found (91 %)
-    assert found >= 0.8 * 5 * len(seeds), f"{found} of {5 * len(seeds)} objects have a segment"
-    assert on_object >= 0.9 * segments, f"{on_object} of {segments} segments on an object"
+    # measured on these 8 boxes (the objects' settled poses since rolling friction, 20fe145),
+    # plain and with MPGYM_PERTURB=7: 34 of 40 objects found both times (85 %), 44 of 47 and 42
+    # of 45 segments on an object (93 %); 4 boxes alone ranged 80-89 % on objects
+    assert found >= 0.75 * 5 * len(seeds), f"{found} of {5 * len(seeds)} objects have a segment"
+    assert on_object >= 0.85 * segments, f"{on_object} of {segments} segments on an object"
 
 
 def test_the_box_floor_and_walls_are_background():

@@ -27,7 +27,6 @@ from pathlib import Path
 from types import ModuleType
 
 from mp_gym.errors import MpGymError, UnknownNameError, choices
-from mp_gym.paths import asset_path
 from mp_gym.vocabulary import Primitive
 
 ENTRY_POINT_GROUP = "mp_gym.embodiments"
@@ -129,9 +128,8 @@ def usable() -> tuple[str, ...]:
 
 
 def scene_path(spec) -> Path:
-    """A spec's ``scene.xml``: ``scene_xml`` relative to mp-gym's ``envs/assets`` (the built-in
-    robots) or absolute (a plugin's own folder)."""
-    return asset_path(spec.scene_xml)
+    """A spec's ``scene.xml`` (:meth:`~mp_gym.robot.spec.RobotSpec.scene_path`)."""
+    return spec.scene_path()
 
 
 def factory(name: str, robot=None):
@@ -192,39 +190,11 @@ def _check_folder(spec) -> None:
 
 
 def _check_names(spec) -> None:
-    """Every name the map reads exists in the compiled scene, of the right kind."""
-    import mujoco
+    from mp_gym.robot.robot import missing_name
 
-    scene = scene_path(spec)
-    try:
-        model = mujoco.MjModel.from_xml_path(str(scene))
-    except Exception as exc:
-        raise EmbodimentError(f"its scene {scene} does not compile: {exc}") from None
-    obj = mujoco.mjtObj
-    wanted = [
-        *((obj.mjOBJ_JOINT, "joint", j, "arm_joints") for j in spec.arm_joints),
-        *((obj.mjOBJ_ACTUATOR, "actuator", a, "arm_actuators") for a in spec.arm_actuators),
-        (obj.mjOBJ_SITE, "site", spec.tcp_site, "tcp_site"),
-        (obj.mjOBJ_SITE, "site", spec.wrist_site, "wrist_site"),
-        (obj.mjOBJ_KEY, "keyframe", spec.home_key, "home_key"),
-    ]
-    for field in ("force_sensor", "torque_sensor"):
-        if getattr(spec, field):
-            wanted.append((obj.mjOBJ_SENSOR, "sensor", getattr(spec, field), field))
-    if spec.depth_camera:
-        wanted.append((obj.mjOBJ_CAMERA, "camera", spec.depth_camera, "depth_camera"))
-    for finger in spec.fingers:
-        where = f"finger {finger.name!r}"
-        wanted.append((obj.mjOBJ_ACTUATOR, "actuator", finger.actuator, where))
-        wanted += [(obj.mjOBJ_JOINT, "joint", j, where) for j in finger.joints]
-        wanted += [(obj.mjOBJ_SENSOR, "sensor", s, where) for s in finger.touch_sensors]
-    for shape in spec.preshapes.values():
-        wanted += [(obj.mjOBJ_ACTUATOR, "actuator", a, "preshapes") for a in shape]
-    for kind, label, element, field in wanted:
-        if mujoco.mj_name2id(model, kind, element) < 0:
-            raise EmbodimentError(
-                f"SPEC's {field} names the {label} {element!r}, which {scene.name} lacks"
-            )
+    problem = missing_name(spec)
+    if problem:
+        raise EmbodimentError(problem)
 
 
 def _check_table(factory_class, spec) -> None:

@@ -26,6 +26,7 @@ __all__ = [
     "Robot",
     "SensorNoise",
     "Sensors",
+    "missing_name",
     "orientation_error",
 ]
 
@@ -117,3 +118,38 @@ class Robot:
         self.arm.tick(dt)
         self.hand.tick(dt)
         mujoco.mj_step(self.model, self.data, n)
+
+
+def missing_name(spec: RobotSpec) -> str | None:
+    """What in ``spec`` its compiled scene lacks (or why the scene does not compile), as one
+    sentence; None when every joint, actuator, site, sensor, camera and keyframe it names is
+    there, of that kind."""
+    scene = spec.scene_path()
+    try:
+        model = mujoco.MjModel.from_xml_path(str(scene))
+    except Exception as exc:
+        return f"its scene {scene} does not compile: {exc}"
+    obj = mujoco.mjtObj
+    wanted = [
+        *((obj.mjOBJ_JOINT, "joint", j, "arm_joints") for j in spec.arm_joints),
+        *((obj.mjOBJ_ACTUATOR, "actuator", a, "arm_actuators") for a in spec.arm_actuators),
+        (obj.mjOBJ_SITE, "site", spec.tcp_site, "tcp_site"),
+        (obj.mjOBJ_SITE, "site", spec.wrist_site, "wrist_site"),
+        (obj.mjOBJ_KEY, "keyframe", spec.home_key, "home_key"),
+    ]
+    for field in ("force_sensor", "torque_sensor"):
+        if getattr(spec, field):
+            wanted.append((obj.mjOBJ_SENSOR, "sensor", getattr(spec, field), field))
+    if spec.depth_camera:
+        wanted.append((obj.mjOBJ_CAMERA, "camera", spec.depth_camera, "depth_camera"))
+    for finger in spec.fingers:
+        where = f"finger {finger.name!r}"
+        wanted.append((obj.mjOBJ_ACTUATOR, "actuator", finger.actuator, where))
+        wanted += [(obj.mjOBJ_JOINT, "joint", j, where) for j in finger.joints]
+        wanted += [(obj.mjOBJ_SENSOR, "sensor", s, where) for s in finger.touch_sensors]
+    for shape in spec.preshapes.values():
+        wanted += [(obj.mjOBJ_ACTUATOR, "actuator", a, "preshapes") for a in shape]
+    for kind, label, element, field in wanted:
+        if mujoco.mj_name2id(model, kind, element) < 0:
+            return f"SPEC's {field} names the {label} {element!r}, which {scene.name} lacks"
+    return None

@@ -6,7 +6,9 @@ Every fact about a robot's model lives in its MJCF; this map only says which nam
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
+from mp_gym.paths import asset_path
 from mp_gym.vocabulary import Preshape
 
 #: Seconds per control tick: the Cartesian controllers run at this period over the joint servos,
@@ -72,3 +74,7 @@ class RobotSpec:
     depth_camera: str | None = None
     capabilities: frozenset[str] = frozenset()
     home_key: str = "home"
+
+    def scene_path(self) -> Path:
+        """The robot's ``scene.xml``: ``scene_xml`` under mp-gym's ``envs/assets`` or absolute."""
+        return asset_path(self.scene_xml)
