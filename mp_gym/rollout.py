@@ -69,7 +69,10 @@ def _error_trace(asm_name: str, embodiment: str, kind: str, exc: MpGymError) -> 
 def _error_kind(exc: MpGymError) -> str:
     if isinstance(exc, ASMError):
         return exc.kind
-    return "binding" if isinstance(exc, BindingError) else "translation"
+    if isinstance(exc, BindingError):
+        return "binding"
+    # the rest is not the plan's: an unknown or refused embodiment, scene or fault level
+    return "translation" if isinstance(exc, TranslationError) else "input"
 
 
 def run_asm(

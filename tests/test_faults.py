@@ -239,12 +239,7 @@ def test_mp_gym_run_reports_a_divergence_as_a_failure_not_a_traceback(capsys):
     assert last["event"] == "hardware_failure" and last["detail"].startswith("BADQVEL")
     trace = run_asm(asm_dir() / "grasp_lift.xml", "melfa", faults=[Divergence(kind="gain")])
     assert trace.outcome == "failure" and trace.steps[0].detail.startswith("BADQACC")
-    assert run_asm(asm_dir() / "grasp_lift.xml", "melfa", faults="bogus").error["kind"] in (
-        "translation",
-        "validation",
-        "binding",
-        "parse",
-    )
+    assert run_asm(asm_dir() / "grasp_lift.xml", "melfa", faults="bogus").error["kind"] == "input"
 
 
 # -- injected hardware faults surface as abstract events ------------------------------------------
