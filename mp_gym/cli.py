@@ -213,6 +213,11 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
     from mp_gym.experiments.runner import check_out_dir, run_experiment
 
     targets = names() if args.name == "all" else (args.name,)
+    if args.embodiment is not None and targets != ("grasp-robustness",):
+        raise MpGymError(
+            "--embodiment applies to grasp-robustness only (box-empty runs the paper's "
+            "Tombatossals, cross-embodiment every installed robot)"
+        )
     if args.out is not None:  # before any work, for every experiment of "all"
         for name in targets:
             check_out_dir(args.out, name)

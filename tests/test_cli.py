@@ -97,6 +97,7 @@ def _no_work(monkeypatch):
         raise AssertionError("work started before the input was checked")
 
     monkeypatch.setattr("mp_gym.experiments.grasp_robustness.run_trial", refuse)
+    monkeypatch.setattr("mp_gym.experiments.box_empty.run_trial", refuse)
     monkeypatch.setattr("mp_gym.rollout.run_asm", refuse)
 
 
@@ -128,6 +129,11 @@ def _bad_inputs(tmp_path):
         "set too far": (["check", plan, "--set", "place=1e5,0,0"], "within +-1000 m"),
         "plan is a fifo": (["check", str(fifo)], "not a regular file"),
         "plan is a folder": (["check", str(tmp_path)], "a directory"),
+        "robot for box-empty": (
+            ["experiment", "box-empty", "--embodiment", "melfa"],
+            "--embodiment applies to grasp-robustness only",
+        ),
+        "unknown robot": ([*experiment, "--embodiment", "melfo"], "did you mean 'melfa'"),
     }
 
 
@@ -148,6 +154,8 @@ def _bad_inputs(tmp_path):
         "set too far",
         "plan is a fifo",
         "plan is a folder",
+        "robot for box-empty",
+        "unknown robot",
     ],
 )
 def test_bad_paths_seeds_names_and_files_are_one_line_exit_2_before_any_work(
