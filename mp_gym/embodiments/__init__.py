@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import importlib.metadata
 import re
-from pathlib import Path
 from types import ModuleType
 
 from mp_gym.errors import MpGymError, UnknownNameError, choices
@@ -127,11 +126,6 @@ def usable() -> tuple[str, ...]:
     return tuple(n for n in names() if n not in bad)
 
 
-def scene_path(spec) -> Path:
-    """A spec's ``scene.xml`` (:meth:`~mp_gym.robot.spec.RobotSpec.scene_path`)."""
-    return spec.scene_path()
-
-
 def factory(name: str, robot=None):
     """The factory of embodiment ``name``; without a robot it can translate but not execute."""
     return module(name).Factory(robot)
@@ -178,7 +172,7 @@ def _load(name: str, value: str) -> ModuleType:
 
 
 def _check_folder(spec) -> None:
-    scene = scene_path(spec)
+    scene = spec.scene_path()
     if not scene.is_file():
         raise EmbodimentError(f"its scene {scene} does not exist (SPEC.scene_xml)")
     missing = [f for f in FOLDER_FILES if not (scene.parent / f).is_file()]

@@ -30,7 +30,7 @@ def test_it_is_an_installed_plugin_that_mp_gym_never_names():
 @pytest.fixture(scope="module")
 def home():
     spec = embodiments.module("ur5e_sdh").SPEC
-    model = mujoco.MjModel.from_xml_path(str(embodiments.scene_path(spec)))
+    model = mujoco.MjModel.from_xml_path(str(spec.scene_path()))
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(spec.home_key).id)
     mujoco.mj_forward(model, data)
