@@ -89,6 +89,12 @@ class RobustGrasp(GraspBase):
     ARRIVE_ANGLE = 0.01
     #: s: a servo move that has not arrived by then begins the descent anyway
     REPOSITION_TIMEOUT = 3.0
+    #: s and m: a servo move whose error (position, plus the orientation's at
+    #: ARRIVE_DISTANCE / ARRIVE_ANGLE m per rad) has not shrunk by STALL_PROGRESS in STALL_TIME
+    #: is blocked (the hand pressed on an object or a wall, measured at 100-200 N): it begins
+    #: the descent from there, as the timeout would, without pressing on for seconds
+    STALL_TIME = 0.3
+    STALL_PROGRESS = 0.001
     #: m/s: servo speed of the heft
     HEFT_SPEED = 0.04
     #: m: the heft has arrived within this distance of its goal
@@ -180,6 +186,9 @@ class RobustGrasp(GraspBase):
         self._v = np.zeros(6)
         self._phase_ticks = 0
         self._ticks = 0
+        self._best_error = math.inf  # a servo move's smallest error so far (stall watch)
+        self._best_tick = 0  # the phase tick when it was last beaten by STALL_PROGRESS
+        self._stall_ticks = robot.ticks(self.STALL_TIME)
         self._misses = 0
         self._probe = 0  # ticks since a one-sided fingertip contact began
         self._goal_pos = np.zeros(3)
@@ -253,7 +262,16 @@ class RobustGrasp(GraspBase):
     def _enter(self, phase: str) -> None:
         self.phase = phase
         self._phase_ticks = 0
+        self._best_error = math.inf
         self.phase_log.append(phase)
+
+    def _stalled(self, dist: float, ang: float) -> bool:
+        """Whether the running servo move has stopped closing in on its goal (``STALL_TIME``)."""
+        error = dist + ang * (self.ARRIVE_DISTANCE / self.ARRIVE_ANGLE)
+        if error < self._best_error - self.STALL_PROGRESS:
+            self._best_error = error
+            self._best_tick = self._phase_ticks
+        return self._phase_ticks - self._best_tick > self._stall_ticks
 
     def _elapsed(self) -> float:
         return self._ticks * self.robot.control_period
@@ -284,6 +302,7 @@ class RobustGrasp(GraspBase):
             if hand.is_settled() or self._phase_ticks * period > self.release_time:
                 self._released = True
                 self._phase_ticks = 0
+                self._best_error = math.inf
             else:
                 self._hand_twist(0.0, 0.0, -self.release_speed)
                 return
@@ -291,8 +310,9 @@ class RobustGrasp(GraspBase):
             speed = self.RECENTRE_SPEED if self.phase == "recentre" else self.REPOSITION_SPEED
             dist, ang = self.servo_to(self._goal_pos, self._goal_rot, speed)
             arrived = dist < self.ARRIVE_DISTANCE and ang < self.ARRIVE_ANGLE
+            stalled = self._stalled(dist, ang)
             timed_out = self._phase_ticks * period > self.REPOSITION_TIMEOUT
-            if (arrived and hand.is_settled()) or timed_out:
+            if ((arrived or stalled) and hand.is_settled()) or timed_out:
                 self._begin_descent()
             return
         if self.phase == "alignment":
