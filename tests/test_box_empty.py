@@ -144,7 +144,27 @@ def test_the_loss_record_tells_an_object_standing_in_the_tray_from_a_lifted_one(
     assert record.places() == {"bottle": "tray", "sponge": "table"}
     pos, quat = u.world.object_pose(u.data, "bottle")
     u.world.set_object_pose(u.data, "bottle", (*pos[:2], 0.30), quat)
+    mujoco.mj_forward(u.model, u.data)
+    # still and clear of the robot above the rim: as if stacked on another object
+    assert record.places()["bottle"] == "tray"
+    u.data.qvel[u.world.object("bottle").qvel_adr + 2] = -0.5  # on its way down
     assert record.places()["bottle"] == "lifted"
+    env.close()
+
+
+def test_the_loss_record_sees_which_objects_touch_the_robot():
+    from mp_gym.strategies.loop import LossRecord
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("bottle", "sponge"))
+    env.reset(seed=0)
+    u = env.unwrapped
+    record = LossRecord(env)
+    assert record.touching_robot() == set()
+    pad = u.robot.hand.pad_centres()["f1"]
+    _, quat = u.world.object_pose(u.data, "sponge")
+    u.world.set_object_pose(u.data, "sponge", pad, quat)  # overlapping a fingertip
+    mujoco.mj_forward(u.model, u.data)
+    assert record.touching_robot() == {"sponge"}
     env.close()
 
 

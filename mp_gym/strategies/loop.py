@@ -101,10 +101,11 @@ class LossRecord:
     the moves onto the table or the floor, with the primitive during which they happened. For
     the record only: no strategy reads it.
 
-    An object is in the box or the tray when its centre is over the inner space and no higher
-    than the rim plus the object's largest half-extent (a bottle standing in the tray is in the
-    tray, one carried above it is lifted); above that it is lifted, below the table top on the
-    floor, else on the table (or a rim)."""
+    An object is in the box or the tray when its centre is over the inner space, and no higher
+    than the rim plus the object's largest half-extent (a bottle standing in the tray) or else
+    at rest and clear of the robot (stacked on another object). Above the rims it is lifted
+    (held, or on its way down), below the table top on the floor, else on the table (or a
+    rim)."""
 
     def __init__(self, env) -> None:
         self.u = env.unwrapped
@@ -114,19 +115,41 @@ class LossRecord:
             name: float(max(np.abs(o.extent_lower).max(), np.abs(o.extent_upper).max()))
             for name, o in world.objects.items()
         }
+        model = self.u.model
+        self._body_object = {o.body_id: name for name, o in world.objects.items()}
+        # the robot's moving links: bodies not welded to the world that are not objects
+        self._robot_body = model.body_weldid != 0
+        self._robot_body[list(self._body_object)] = False
         self._where = self.places()
+
+    def touching_robot(self) -> set[str]:
+        """The objects in contact with one of the robot's moving links (the hand, mostly)."""
+        model, data = self.u.model, self.u.data
+        out = set()
+        for g1, g2 in zip(data.contact.geom1.tolist(), data.contact.geom2.tolist(), strict=True):
+            b1, b2 = int(model.geom_bodyid[g1]), int(model.geom_bodyid[g2])
+            for obj, other in ((b1, b2), (b2, b1)):
+                if obj in self._body_object and self._robot_body[other]:
+                    out.add(self._body_object[obj])
+        return out
 
     def places(self) -> dict[str, str]:
         world, data = self.u.world, self.u.data
+        touching = self.touching_robot()
         out = {}
         for name in world.objects:
             pos = world.object_pose(data, name)[0]
             reach = self._reach[name]
+            stacked = name not in touching and world.at_rest(data, name)
             if pos[2] < -0.05:
                 out[name] = "floor"
-            elif world.box.contains(pos, xy_only=True) and pos[2] < world.box.upper[2] + reach:
+            elif world.box.contains(pos, xy_only=True) and (
+                pos[2] < world.box.upper[2] + reach or stacked
+            ):
                 out[name] = "box"
-            elif world.tray.contains(pos, xy_only=True) and pos[2] < world.tray.upper[2] + reach:
+            elif world.tray.contains(pos, xy_only=True) and (
+                pos[2] < world.tray.upper[2] + reach or stacked
+            ):
                 out[name] = "tray"
             elif pos[2] > max(world.box.upper[2], world.tray.upper[2]) + reach:
                 out[name] = "lifted"
