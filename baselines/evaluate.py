@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from mp_gym.envs.registration import env_id_argument
+from mp_gym.provenance import git_state
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -59,10 +60,10 @@ class Trained:
         self.norm.training = False
         self.deterministic = not stochastic
 
-    def make_env(self, env_id: str):
+    def make_env(self, env_id: str, env_kwargs: dict):
         from train import task_env, wrap
 
-        return wrap(task_env(env_id), self.algo)
+        return wrap(task_env(env_id, **env_kwargs), self.algo)
 
     def reset(self, env, info) -> None:
         pass
@@ -83,10 +84,10 @@ class Trained:
 class Random:
     """Uniform over the Dict action space, the primitive drawn among the unmasked ones."""
 
-    def make_env(self, env_id: str):
+    def make_env(self, env_id: str, env_kwargs: dict):
         from train import task_env
 
-        return task_env(env_id)
+        return task_env(env_id, **env_kwargs)
 
     def reset(self, env, info) -> None:
         seed = int(self.seed)
@@ -106,10 +107,10 @@ class Scripted:
 
         self.planner = planner_for(env_id)
 
-    def make_env(self, env_id: str):
+    def make_env(self, env_id: str, env_kwargs: dict):
         from train import task_env
 
-        return task_env(env_id)
+        return task_env(env_id, **env_kwargs)
 
     def reset(self, env, info) -> None:
         self.planner.reset(env, info)
@@ -133,7 +134,9 @@ def make_policy(name: str, env_id: str, model_dir: Path | None, stochastic: bool
 # -- episodes -------------------------------------------------------------------------------------
 
 
-def run_episodes(name: str, env_id: str, model_dir, stochastic: bool, seeds: list[int]) -> list:
+def run_episodes(
+    name: str, env_id: str, model_dir, stochastic: bool, seeds: list[int], env_kwargs: dict
+) -> list:
     import torch
     from train import code_hash
 
@@ -142,7 +145,7 @@ def run_episodes(name: str, env_id: str, model_dir, stochastic: bool, seeds: lis
     torch.set_num_threads(1)
     version = code_hash()
     policy = make_policy(name, env_id, Path(model_dir) if model_dir else None, stochastic)
-    env = policy.make_env(env_id)
+    env = policy.make_env(env_id, env_kwargs)
     results = []
     for seed in seeds:
         obs, info = env.reset(seed=seed)
@@ -169,7 +172,11 @@ def run_episodes(name: str, env_id: str, model_dir, stochastic: bool, seeds: lis
     return results
 
 
-def evaluate(env_id, policies, model_dir, episodes, seed, workers, stochastic) -> dict:
+def evaluate(
+    env_id, policies, model_dir, episodes, seed, workers, stochastic, env_kwargs=None
+) -> dict:
+    """Each policy's episodes on seeds ``seed`` .. ``seed + episodes - 1``, all on the env
+    :func:`train.task_env` makes with ``env_kwargs``."""
     seeds = list(range(seed, seed + episodes))
     jobs = []
     chunks = [seeds[i::workers] for i in range(workers) if seeds[i::workers]]
@@ -180,7 +187,13 @@ def evaluate(env_id, policies, model_dir, episodes, seed, workers, stochastic) -
                     (
                         name,
                         pool.submit(
-                            run_episodes, name, env_id, str(model_dir or ""), stochastic, chunk
+                            run_episodes,
+                            name,
+                            env_id,
+                            str(model_dir or ""),
+                            stochastic,
+                            chunk,
+                            env_kwargs or {},
                         ),
                     )
                 )
@@ -294,8 +307,8 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
 def merge(results: Path, entry: dict) -> None:
     data = json.loads(results.read_text()) if results.exists() else {"runs": []}
 
-    def key(r):  # a run cloned from the planner first is another run than one from scratch
-        return (r["env"], r["algo"], r["seed"], bool(r.get("behaviour_cloning")))
+    def key(r):  # cloned from the planner, or on another observation: another run
+        return (r["env"], r["algo"], r["seed"], bool(r.get("cloned")), r.get("observation_mode"))
 
     data["runs"] = [r for r in data["runs"] if key(r) != key(entry)]
     data["runs"].append(entry)
@@ -320,6 +333,13 @@ def main(argv=None) -> dict | None:
         help="a JSON entry written by an earlier evaluate.py --results run (same env, seeds): "
         "its policies' results are added to this run's",
     )
+    p.add_argument(
+        "--env-kwargs",
+        type=json.loads,
+        default=None,
+        help="JSON keyword arguments of gymnasium.make for every policy (default: the trained "
+        "run's, else none; observation_mode defaults to train.OBSERVATION_MODE)",
+    )
     p.add_argument("--plot", type=Path, nargs="+", help="run directories to plot")
     p.add_argument("--png", type=Path, default=Path("baselines/results/learning_curve.png"))
     args = p.parse_args(argv)
@@ -333,9 +353,23 @@ def main(argv=None) -> dict | None:
     if env_id is None:
         p.error("--env is needed without --model")
     policies = [n for n in args.policies if not n.startswith("trained") or args.model]
+    from train import env_setup
+
+    # a model is measured on the env it was trained on (run.json of older runs lacks the key:
+    # they saw the state observation, BoxEmpty's the blind one)
+    legacy = {"observation_mode": "blind" if env_id.startswith("BoxEmpty") else "state"}
+    trained_on = run.get("env_kwargs", legacy) if args.model else None
+    env_kwargs = env_setup(args.env_kwargs if args.env_kwargs is not None else trained_on)
     t0 = time.time()
     ev = evaluate(
-        env_id, policies, args.model, args.episodes, args.seed, args.workers, args.stochastic
+        env_id,
+        policies,
+        args.model,
+        args.episodes,
+        args.seed,
+        args.workers,
+        args.stochastic,
+        env_kwargs,
     )
     if args.extra_eval:
         for old in json.loads(args.extra_eval.read_text())["runs"]:
@@ -348,6 +382,11 @@ def main(argv=None) -> dict | None:
         "timesteps": run.get("timesteps", 0),
         "wall_s": run.get("wall_s", 0.0),
         "seed": run.get("seed", 0),
+        "commit": run.get("commit"),
+        "observation_mode": env_kwargs["observation_mode"],
+        "env_kwargs": env_kwargs,
+        "cloned": bool(run.get("behaviour_cloning")),
+        "eval_commit": git_state()[0],
         "n_envs": run.get("n_envs"),
         "wall_s_per_1000_steps": run.get("wall_s_per_1000_steps"),
         "stopped_by_wall_budget": run.get("stopped_by_wall_budget"),

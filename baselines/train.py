@@ -28,8 +28,11 @@ over ``--n-envs`` processes), the policy is fitted to their actions by maximum l
 value head to their returns (:func:`behaviour_cloning`), then PPO trains on as usual. Their wall
 time counts in the run's.
 
-Every policy sees the env of :func:`task_env`; for BoxEmpty that is the blind observation plus
-the vision strategy's grasp proposal (:class:`mp_gym.wrappers.VisionProposal`).
+Every policy sees the env of :func:`task_env`: what the robot senses (``observation_mode``
+"blind") and what perception gives, the approach estimate in GraspRobustness's observation,
+BoxEmpty's vision proposal (:class:`mp_gym.wrappers.VisionProposal`); never a ground-truth pose
+unless ``--env-kwargs '{"observation_mode": "state"}'`` asks for it (privileged). run.json
+records ``observation_mode``, ``env_kwargs``, ``cloned``, ``seed``, ``commit`` and ``wall_s``.
 """
 
 from __future__ import annotations
@@ -45,6 +48,7 @@ import gymnasium as gym
 import numpy as np
 
 from mp_gym.envs.registration import env_id_argument
+from mp_gym.provenance import git_state
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -94,16 +98,29 @@ class TaskOutcome(gym.Wrapper):
         return info
 
 
+#: What a learner, and every policy measured against it, observes unless a run asks otherwise:
+#: what the robot senses (proprioception, F/T, tactile, the last event) and what perception
+#: gives (GraspRobustness's approach estimate, BoxEmpty's vision proposal), never a ground-truth
+#: object pose. ``observation_mode="state"`` adds the poses: privileged, for ablations only.
+OBSERVATION_MODE = "blind"
+
+
 def task_env(env_id: str, **kwargs) -> gym.Env:
     """The registered env as every policy here sees it (trained, random and scripted), with the
-    outcome info (:class:`TaskOutcome`). BoxEmpty: the blind observation (proprioception, F/T,
-    tactile, the last event) plus the vision strategy's grasp proposal
-    (:class:`mp_gym.wrappers.VisionProposal`), no privileged object poses."""
+    outcome info (:class:`TaskOutcome`): made with :data:`OBSERVATION_MODE` unless ``kwargs``
+    name another; BoxEmpty with the vision strategy's grasp proposal
+    (:class:`mp_gym.wrappers.VisionProposal`) appended."""
     from mp_gym.wrappers import VisionProposal
 
+    env = gym.make(env_id, **{"observation_mode": OBSERVATION_MODE, **kwargs})
     if env_id.startswith("BoxEmpty"):
-        return TaskOutcome(VisionProposal(gym.make(env_id, observation_mode="blind", **kwargs)))
-    return TaskOutcome(gym.make(env_id, **kwargs))
+        env = VisionProposal(env)
+    return TaskOutcome(env)
+
+
+def env_setup(env_kwargs: dict | None) -> dict:
+    """A run's env keyword arguments with the observation mode made explicit (for its record)."""
+    return {"observation_mode": OBSERVATION_MODE, **(env_kwargs or {})}
 
 
 def wrap(env: gym.Env, algo: str) -> gym.Env:
@@ -229,14 +246,14 @@ def load_model(algo: str, path):
 # -- a warm start from the scripted planner --------------------------------------------------------
 
 
-def _planner_episodes(env_id: str, seeds: list[int], gamma: float) -> dict:
+def _planner_episodes(env_id: str, seeds: list[int], gamma: float, env_kwargs=None) -> dict:
     """One worker's share of :func:`planner_demonstrations`."""
     from hybrid_ppo import HybridActionVector
     from planners import planner_for
 
     import mp_gym  # noqa: F401  (registers the envs)
 
-    env = wrap(task_env(env_id), "hybrid_ppo")
+    env = wrap(task_env(env_id, **(env_kwargs or {})), "hybrid_ppo")
     planner = planner_for(env_id)
     rows = {"observation": [], "action_mask": [], "actions": [], "returns": [], "successes": []}
     for seed in seeds:
@@ -263,7 +280,7 @@ def _planner_episodes(env_id: str, seeds: list[int], gamma: float) -> dict:
 
 
 def planner_demonstrations(
-    env_id: str, episodes: int, seed: int, gamma: float, workers: int = 1
+    env_id: str, episodes: int, seed: int, gamma: float, workers: int = 1, env_kwargs=None
 ) -> dict:
     """Run the scripted planner (:func:`planners.planner_for`) through the hybrid wrappers and
     record, per step, the observation dict, the action as the policy stores it and the discounted
@@ -277,9 +294,11 @@ def planner_demonstrations(
     if len(shares) > 1:
         with ProcessPoolExecutor(len(shares), mp_context=get_context("spawn")) as pool:
             n = len(shares)
-            parts = list(pool.map(_planner_episodes, [env_id] * n, shares, [gamma] * n))
+            parts = list(
+                pool.map(_planner_episodes, [env_id] * n, shares, [gamma] * n, [env_kwargs] * n)
+            )
     else:
-        parts = [_planner_episodes(env_id, seeds, gamma)]
+        parts = [_planner_episodes(env_id, seeds, gamma, env_kwargs)]
     merged = {k: [v for part in parts for v in part[k]] for k in parts[0]}
     successes = merged.pop("successes")
     return {
@@ -424,6 +443,13 @@ def parse_args(argv=None):
         "100000+), then train with PPO; their wall time counts in the run's",
     )
     p.add_argument("--bc-epochs", type=int, default=200, help="passes over the demonstrations")
+    p.add_argument(
+        "--env-kwargs",
+        type=json.loads,
+        default={},
+        help='JSON keyword arguments of gymnasium.make, e.g. {"approach_error": [0.05, 15]}; '
+        f'observation_mode defaults to "{OBSERVATION_MODE}" (what the robot senses)',
+    )
     return p.parse_args(argv)
 
 
@@ -436,7 +462,10 @@ def main(argv=None) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     started_on = code_hash()
     overrides = json.loads(args.hyper)
-    venv = normalize(make_vec_env(args.env, args.algo, args.seed, args.n_envs), args.algo)
+    env_kwargs = env_setup(args.env_kwargs)
+    venv = normalize(
+        make_vec_env(args.env, args.algo, args.seed, args.n_envs, env_kwargs), args.algo
+    )
     tb = str(out / "tb") if args.tensorboard else None
     model = build_model(args.algo, venv, args.seed, tb, overrides)
     t0 = time.time()
@@ -446,7 +475,7 @@ def main(argv=None) -> dict:
             raise SystemExit("--bc-episodes: only with --algo hybrid_ppo")
         gamma = {**HYPERS[args.algo], **overrides}["gamma"]
         demos = planner_demonstrations(
-            args.env, args.bc_episodes, 100_000 + args.seed, gamma, workers=args.n_envs
+            args.env, args.bc_episodes, 100_000 + args.seed, gamma, args.n_envs, env_kwargs
         )
         bc = behaviour_cloning(model, venv, demos, epochs=args.bc_epochs)
         # the clone was fitted to observations normalised with the demonstrations' statistics:
@@ -481,6 +510,10 @@ def main(argv=None) -> dict:
         "n_envs": args.n_envs,
         "hyperparameters": json.loads(json.dumps(hyper, default=str)),
         "code_hash": started_on,
+        "commit": git_state()[0],
+        "observation_mode": env_kwargs["observation_mode"],
+        "env_kwargs": env_kwargs,
+        "cloned": bc is not None,
         "behaviour_cloning": bc,
     }
     (out / "run.json").write_text(json.dumps(run, indent=2) + "\n")

@@ -24,8 +24,12 @@ _HEAD = """# Observations
 Generated from the code by `python -m mp_gym.reference` (do not edit by hand; a test compares this
 file with the envs). Each env's flat observation is a `Box(-inf, inf, (n,), float64)`:
 
-- `observation_mode="state"` (the default): every entry of the table below;
-- `"blind"`: the same without the `object.*` entries (what the robot senses, no ground truth);
+- `observation_mode="state"` (the default): every entry of the table below. **Privileged**: its
+  `object.*` entries are the simulator's ground truth, which no robot senses; for referees,
+  ablations and debugging, not for a policy meant to run on a robot;
+- `"blind"`: the same without the `object.*` entries: what the robot senses, and what its
+  perception gives where the task has it (GraspRobustness's `approach_*` estimate). The
+  learners of `baselines/train.py` see this one;
 - `"depth"` (robots with a depth camera): `Dict(proprio=<the blind vector>,
   depth=Box(0, 10, (H, W), float32))`, the head camera's depth image in metres.
 

@@ -23,10 +23,15 @@ def test_256_step_smoke_run_writes_a_model(tmp_path, algo):
         [
             "--env", ENV, "--algo", algo, "--timesteps", "256", "--seed", "0",
             "--out", str(out), "--hyper", json.dumps({"n_steps": 128, "n_epochs": 1}),
+            "--env-kwargs", json.dumps({"approach_error": [0.05, 15]}),
             *(["--tensorboard"] if algo == "ppo" else []),
         ]
     )  # fmt: skip
     assert run["timesteps"] >= 256
+    # what the run saw, recorded: the robot's senses (no object pose), the paper's error
+    assert run["observation_mode"] == "blind" and run["cloned"] is False
+    assert run["env_kwargs"] == {"observation_mode": "blind", "approach_error": [0.05, 15]}
+    assert run["seed"] == 0 and run["wall_s"] > 0 and "commit" in run
     for name in ("model.zip", "vecnormalize.pkl", "episodes.csv", "run.json"):
         assert (out / name).is_file(), name
     if algo == "ppo":  # the train extra's tensorboard wrote its event file
@@ -93,6 +98,8 @@ def test_evaluate_runs_all_three_policies(tmp_path):
                            "--results", str(tmp_path / "learning.json")])  # fmt: skip
     assert set(entry["eval"]) == {"trained", "random", "scripted"}
     assert entry["eval"]["scripted"]["success_rate"] == 1.0
+    # measured on the env the model was trained on, and recorded so
+    assert entry["env_kwargs"] == {"observation_mode": "blind"} and entry["cloned"] is False
     assert json.loads((tmp_path / "learning.json").read_text())["runs"][0]["env"] == ENV
 
 
@@ -111,6 +118,7 @@ def test_behaviour_cloning_copies_the_planner(tmp_path):
         ]
     )  # fmt: skip
     bc = run["behaviour_cloning"]
+    assert run["cloned"] is True
     assert bc["samples"] == 12 and bc["planner_success_rate"] > 0.5
     demos = train.planner_demonstrations(ENV, 2, 100_000, 0.95)
     model = train.load_model("hybrid_ppo", out / "model.zip")
@@ -138,6 +146,19 @@ def test_the_box_task_env_senses_no_object_poses_and_carries_the_vision_proposal
     assert obs.shape == (n,) and "removed" in info
     env.close()
     blind.close()
+
+
+def test_every_task_env_senses_no_object_pose_unless_asked():
+    import gymnasium as gym
+    import train
+
+    env = train.task_env(ENV)
+    blind = gym.make(ENV, observation_mode="blind")
+    state = train.task_env(ENV, observation_mode="state")  # privileged, asked for by name
+    assert env.observation_space == blind.observation_space
+    assert state.observation_space.shape[0] > blind.observation_space.shape[0]
+    for e in (env, blind, state):
+        e.close()
 
 
 def test_planner_demonstrations_split_over_workers_are_the_serial_ones():
