@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mp_gym.envs.spaces import MAX_TILT_DEG, MAX_YAW_DEG, to_normalised
+from mp_gym.envs.spaces import MAX_YAW_DEG, tilt_to_normalised, to_normalised
 from mp_gym.vocabulary import Movement, Preshape, Primitive
 
 _P = list(Primitive)
@@ -27,16 +27,6 @@ GRASP, RELEASE = _P.index(Primitive.GRASP), _P.index(Primitive.RELEASE)
 FREE, GUARDED = list(Movement).index(Movement.FREE), list(Movement).index(Movement.GUARDED)
 OPEN, CYLINDRICAL = list(Preshape).index(Preshape.OPEN), list(Preshape).index(Preshape.CYLINDRICAL)
 HOOK = list(Preshape).index(Preshape.HOOK)
-
-
-def tilt_of(direction) -> np.ndarray:
-    """The normalised (tilt_x, tilt_y) whose :func:`~mp_gym.geometry.tilted_approach` is
-    ``direction`` (the inverse: d = (-cos ax sin ay, sin ax, -cos ax cos ay))."""
-    d = np.asarray(direction, dtype=float)
-    d = d / np.linalg.norm(d)
-    ax = np.degrees(np.arcsin(np.clip(d[1], -1.0, 1.0)))
-    ay = np.degrees(np.arctan2(-d[0], -d[2]))
-    return np.clip(np.array([ax, ay]) / MAX_TILT_DEG, -1.0, 1.0).astype(np.float32)
 
 
 def _action(primitive, position=None, *, movement=FREE, preshape=OPEN, yaw=0.0, tilt=(0.0, 0.0)):
@@ -61,7 +51,7 @@ class GraspPlanner:
     def reset(self, env, info) -> None:
         approach = info["approach"]
         target = np.asarray(approach["position"], dtype=float)
-        tilt = tilt_of(approach["direction"])
+        tilt = tilt_to_normalised(approach["direction"])
         yaw = float(approach.get("yaw", 0.0))
         self.plan = [
             _action(MOVE, target, preshape=CYLINDRICAL, yaw=yaw, tilt=tilt),

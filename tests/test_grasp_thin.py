@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import mp_gym  # noqa: F401  (registers the environments)
-from mp_gym.envs.spaces import MAX_TILT_DEG, MAX_YAW_DEG, to_normalised
+from mp_gym.envs.spaces import MAX_YAW_DEG, tilt_to_normalised, to_normalised
 from mp_gym.experiments import grasp_robustness
 
 MARKER = grasp_robustness._objects().index("marker")
@@ -32,7 +32,7 @@ def _run(env, target, approach=None, hook=None):
     move = {"primitive": 0, "position": to_normalised(target), "movement": 0, "preshape": 2}
     lift = {"primitive": 1, "movement": 1}
     if approach is not None:
-        tilt = np.array(grasp_robustness._tilt_of(approach["direction"])) / MAX_TILT_DEG
+        tilt = tilt_to_normalised(approach["direction"])
         yaw = np.array([approach["yaw"] / MAX_YAW_DEG])
         move.update(tilt=tilt, yaw=yaw)
         lift.update(tilt=tilt, yaw=yaw)

@@ -84,6 +84,16 @@ def yaw_to_normalised(yaw_deg: float) -> float:
     return np.clip(yaw_deg / MAX_YAW_DEG, -1.0, 1.0)
 
 
+def tilt_to_normalised(direction) -> np.ndarray:
+    """A unit approach direction -> the action's normalised (tilt_x, tilt_y) whose
+    :func:`~mp_gym.geometry.tilted_approach` it is (the inverse: d = (-cos ax sin ay, sin ax,
+    -cos ax cos ay)), clipped to [-1, 1]."""
+    d = np.asarray(direction, dtype=float)
+    ax = np.degrees(np.arcsin(np.clip(d[1], -1.0, 1.0)))
+    ay = np.degrees(np.arctan2(-d[0], -d[2]))
+    return np.clip(np.array([ax, ay]) / MAX_TILT_DEG, -1.0, 1.0)
+
+
 def _short(value) -> str:
     text = repr(value)
     return text if len(text) <= 120 else text[:117] + "..."

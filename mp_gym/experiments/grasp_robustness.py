@@ -93,20 +93,12 @@ def expected_cost(spec: dict) -> float:
     return 2.5 if spec["condition"].startswith("robust") else 1.0
 
 
-def _tilt_of(direction) -> tuple[float, float]:
-    """The (about x, about y) tilt in degrees of :func:`mp_gym.geometry.tilted_approach`."""
-    d = np.asarray(direction, dtype=float)
-    ax = np.arcsin(np.clip(d[1], -1.0, 1.0))
-    ay = np.arctan2(-d[0], -d[2])
-    return float(np.degrees(ax)), float(np.degrees(ay))
-
-
 def run_trial(spec: dict) -> dict:
     import gymnasium as gym
 
     import mp_gym  # noqa: F401  (registers the environments)
     from mp_gym.envs.registration import env_id
-    from mp_gym.envs.spaces import MAX_TILT_DEG, MAX_YAW_DEG, to_normalised
+    from mp_gym.envs.spaces import MAX_YAW_DEG, tilt_to_normalised, to_normalised
 
     condition = spec["condition"]
     embodiment = spec.get("embodiment", DEFAULT_EMBODIMENT)
@@ -123,7 +115,7 @@ def run_trial(spec: dict) -> dict:
         _, info = env.reset(seed=spec["seed"])
         approach = info["approach"]
         target = np.asarray(approach["position"], dtype=float)
-        tilt = np.array(_tilt_of(approach["direction"])) / MAX_TILT_DEG
+        tilt = tilt_to_normalised(approach["direction"])
         yaw = np.array([approach["yaw"] / MAX_YAW_DEG])
         events = []
         move = {"primitive": 0, "position": to_normalised(target), "movement": 0, "preshape": 2}
