@@ -110,7 +110,9 @@ class Scripted:
     def make_env(self, env_id: str, env_kwargs: dict):
         from train import task_env
 
-        return task_env(env_id, **env_kwargs)
+        # the planner's actions are workspace Dict actions, whatever frame a learner uses
+        setup = {k: v for k, v in env_kwargs.items() if k != "action_frame"}
+        return task_env(env_id, **setup)
 
     def reset(self, env, info) -> None:
         self.planner.reset(env, info)
@@ -384,6 +386,7 @@ def main(argv=None) -> dict | None:
         "seed": run.get("seed", 0),
         "commit": run.get("commit"),
         "observation_mode": env_kwargs["observation_mode"],
+        "action_frame": env_kwargs.get("action_frame", "workspace"),
         "env_kwargs": env_kwargs,
         "cloned": bool(run.get("behaviour_cloning")),
         "eval_commit": git_state()[0],

@@ -11,8 +11,8 @@ ppo, sac       the flat RAPS-style Box(21) of :class:`mp_gym.wrappers.FlattenPri
 maskable_ppo   MaskablePPO (sb3-contrib) on a MultiDiscrete discretisation of the Dict action
                (:class:`mp_gym.wrappers.DiscretePrimitiveAction`), the primitive mask applied to
                its first part
-hybrid_ppo     PPO with :class:`hybrid_ppo.HybridPolicy` on the Dict action: masked categorical
-               over primitives, per-primitive Gaussian / categorical parameters
+hybrid_ppo     PPO with :class:`mp_gym.hybrid_ppo.HybridPolicy` on the Dict action: masked
+               categorical over primitives, per-primitive Gaussian / categorical parameters
 =============  ================================================================================
 
 Observations are normalised by VecNormalize (its statistics are saved beside the model; rewards
@@ -105,22 +105,36 @@ class TaskOutcome(gym.Wrapper):
 OBSERVATION_MODE = "blind"
 
 
-def task_env(env_id: str, **kwargs) -> gym.Env:
+#: Where an action's pose is expressed: ``workspace`` (the env's own Dict action) or
+#: ``estimate`` (relative to the task's perception estimate of the approach,
+#: :class:`mp_gym.wrappers.EstimateRelativeAction`; GraspRobustness).
+ACTION_FRAMES = ("workspace", "estimate")
+
+
+def task_env(env_id: str, action_frame: str = "workspace", **kwargs) -> gym.Env:
     """The registered env as every policy here sees it (trained, random and scripted), with the
     outcome info (:class:`TaskOutcome`): made with :data:`OBSERVATION_MODE` unless ``kwargs``
     name another; BoxEmpty with the vision strategy's grasp proposal
-    (:class:`mp_gym.wrappers.VisionProposal`) appended."""
-    from mp_gym.wrappers import VisionProposal
+    (:class:`mp_gym.wrappers.VisionProposal`) appended; the action in ``action_frame``."""
+    from mp_gym.wrappers import EstimateRelativeAction, VisionProposal
 
+    if action_frame not in ACTION_FRAMES:
+        raise ValueError(f"action_frame {action_frame!r}; valid: {', '.join(ACTION_FRAMES)}")
     env = gym.make(env_id, **{"observation_mode": OBSERVATION_MODE, **kwargs})
     if env_id.startswith("BoxEmpty"):
         env = VisionProposal(env)
+    if action_frame == "estimate":
+        env = EstimateRelativeAction(env)
     return TaskOutcome(env)
 
 
-def env_setup(env_kwargs: dict | None) -> dict:
-    """A run's env keyword arguments with the observation mode made explicit (for its record)."""
-    return {"observation_mode": OBSERVATION_MODE, **(env_kwargs or {})}
+def env_setup(env_kwargs: dict | None, action_frame: str | None = None) -> dict:
+    """A run's :func:`task_env` keyword arguments (gymnasium.make's, and ``action_frame`` where
+    not the workspace) with the observation mode made explicit, for its record."""
+    setup = {"observation_mode": OBSERVATION_MODE, **(env_kwargs or {})}
+    if action_frame not in (None, "workspace"):
+        setup["action_frame"] = action_frame
+    return setup
 
 
 def wrap(env: gym.Env, algo: str) -> gym.Env:
@@ -132,7 +146,7 @@ def wrap(env: gym.Env, algo: str) -> gym.Env:
     if algo == "maskable_ppo":
         return DiscretePrimitiveAction(env)
     if algo == "hybrid_ppo":
-        from hybrid_ppo import wrap_hybrid
+        from mp_gym.hybrid_ppo import wrap_hybrid
 
         return wrap_hybrid(env)
     raise ValueError(f"unknown algo {algo!r}; valid: {', '.join(ALGOS)}")
@@ -211,8 +225,9 @@ def build_model(algo: str, venv, seed: int, tensorboard: str | None, overrides: 
 
         return PPO("MlpPolicy", venv, **common, **hyper)
     if algo == "hybrid_ppo":
-        from hybrid_ppo import HybridPolicy
         from stable_baselines3 import PPO
+
+        from mp_gym.hybrid_ppo import HybridPolicy
 
         return PPO(HybridPolicy, venv, **common, **hyper)
     if algo == "maskable_ppo":
@@ -232,7 +247,7 @@ def load_model(algo: str, path):
         from stable_baselines3 import PPO
 
         if algo == "hybrid_ppo":
-            import hybrid_ppo  # noqa: F401  (the policy class the zip names)
+            import mp_gym.hybrid_ppo  # noqa: F401  (the policy class the zip names)
         return PPO.load(path, device="cpu")
     if algo == "maskable_ppo":
         from sb3_contrib import MaskablePPO
@@ -248,10 +263,10 @@ def load_model(algo: str, path):
 
 def _planner_episodes(env_id: str, seeds: list[int], gamma: float, env_kwargs=None) -> dict:
     """One worker's share of :func:`planner_demonstrations`."""
-    from hybrid_ppo import HybridActionVector
     from planners import planner_for
 
     import mp_gym  # noqa: F401  (registers the envs)
+    from mp_gym.hybrid_ppo import HybridActionVector
 
     env = wrap(task_env(env_id, **(env_kwargs or {})), "hybrid_ppo")
     planner = planner_for(env_id)
@@ -450,6 +465,13 @@ def parse_args(argv=None):
         help='JSON keyword arguments of gymnasium.make, e.g. {"approach_error": [0.05, 15]}; '
         f'observation_mode defaults to "{OBSERVATION_MODE}" (what the robot senses)',
     )
+    p.add_argument(
+        "--action-frame",
+        choices=ACTION_FRAMES,
+        default="workspace",
+        help="estimate: the action's pose relative to the task's perception estimate "
+        "(mp_gym.wrappers.EstimateRelativeAction; GraspRobustness)",
+    )
     return p.parse_args(argv)
 
 
@@ -462,7 +484,7 @@ def main(argv=None) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     started_on = code_hash()
     overrides = json.loads(args.hyper)
-    env_kwargs = env_setup(args.env_kwargs)
+    env_kwargs = env_setup(args.env_kwargs, args.action_frame)
     venv = normalize(
         make_vec_env(args.env, args.algo, args.seed, args.n_envs, env_kwargs), args.algo
     )
@@ -473,6 +495,8 @@ def main(argv=None) -> dict:
     if args.bc_episodes > 0:
         if args.algo != "hybrid_ppo":
             raise SystemExit("--bc-episodes: only with --algo hybrid_ppo")
+        if args.action_frame != "workspace":
+            raise SystemExit("--bc-episodes: the planner acts in the workspace frame only")
         gamma = {**HYPERS[args.algo], **overrides}["gamma"]
         demos = planner_demonstrations(
             args.env, args.bc_episodes, 100_000 + args.seed, gamma, args.n_envs, env_kwargs
@@ -512,6 +536,7 @@ def main(argv=None) -> dict:
         "code_hash": started_on,
         "commit": git_state()[0],
         "observation_mode": env_kwargs["observation_mode"],
+        "action_frame": args.action_frame,
         "env_kwargs": env_kwargs,
         "cloned": bc is not None,
         "behaviour_cloning": bc,

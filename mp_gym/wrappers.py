@@ -1,6 +1,7 @@
 """Wrappers for learners: the primitive action as one Box (RAPS-style, for Stable-Baselines3's
-PPO and SAC) or as MultiDiscrete bins with an action mask (for sb3-contrib's MaskablePPO), and
-the vision strategy's grasp proposal appended to a BoxEmpty observation.
+PPO and SAC) or as MultiDiscrete bins with an action mask (for sb3-contrib's MaskablePPO), the
+action's pose relative to the task's perception estimate, and the vision strategy's grasp
+proposal appended to a BoxEmpty observation.
 
 Every wrapper records its constructor arguments (:class:`gymnasium.utils.RecordConstructorArgs`),
 so that ``env.spec`` names it and ``gym.make(env.spec)`` and Gymnasium's ``check_env`` rebuild
@@ -9,6 +10,7 @@ the wrapped env.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import ClassVar
 
 import gymnasium as gym
@@ -20,9 +22,11 @@ from mp_gym.envs.spaces import (
     PRESHAPE_LIST,
     PRIMITIVE_LIST,
     real_array,
+    tilt_to_normalised,
     to_normalised,
     yaw_to_normalised,
 )
+from mp_gym.errors import ParameterError
 from mp_gym.geometry import env_yaw_deg
 from mp_gym.perception import point_cloud
 from mp_gym.seeding import stream
@@ -121,6 +125,65 @@ class DiscretePrimitiveAction(gym.ActionWrapper, gym.utils.RecordConstructorArgs
     def action_masks(self) -> np.ndarray:
         rest = int(self.action_space.nvec[1:].sum())
         return np.concatenate([self.env.unwrapped.action_masks(), np.ones(rest, dtype=bool)])
+
+
+class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """The Dict action's pose relative to the task's perception estimate of the approach
+    (``info["approach"]`` of each reset: GraspRobustness), as RAPS and MAPLE parameterise their
+    primitives relative to what the robot perceives rather than to the workspace.
+
+    ``position`` spans ``reach`` metres per axis around where the estimated approach starts (0 is
+    the estimate); ``yaw`` and ``tilt`` add to the estimate's, in the action's normalised units,
+    clipped to [-1, 1]. The action space is the same Dict: a learner whose initial Gaussian is
+    centred on 0 starts where perception points, not at the workspace's centre. The estimate is
+    the one the observation carries (``approach_*``), read at reset and kept for the episode.
+    """
+
+    def __init__(self, env: gym.Env, reach: float = 0.2) -> None:
+        gym.utils.RecordConstructorArgs.__init__(self, reach=reach)
+        gym.Wrapper.__init__(self, env)
+        if not (np.isfinite(reach) and reach > 0.0):
+            raise ParameterError(f"EstimateRelativeAction reach = {reach!r}: expected metres > 0")
+        self.reach = float(reach)
+        self._origin: tuple[np.ndarray, float, np.ndarray] | None = None
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        approach = info.get("approach")
+        if approach is None:
+            raise ParameterError(
+                f"EstimateRelativeAction needs the task's approach estimate (info['approach']); "
+                f"{self.env.spec.id if self.env.spec else self.env} gives none: use it on a "
+                "GraspRobustness-* env"
+            )
+        self._origin = (
+            np.asarray(approach["position"], dtype=float),
+            float(yaw_to_normalised(float(approach.get("yaw", 0.0)))),
+            tilt_to_normalised(approach["direction"]),
+        )
+        return obs, info
+
+    def step(self, action):
+        return self.env.step(self.absolute(action))
+
+    def absolute(self, action):
+        """The workspace Dict action of a relative one (what the env is stepped with)."""
+        if self._origin is None:
+            raise gym.error.ResetNeeded("EstimateRelativeAction: call reset() before step()")
+        if not isinstance(action, Mapping):
+            return action  # the env's own check names what is wrong
+        position, yaw, tilt = self._origin
+        space = self.action_space
+
+        def part(key: str, n: int) -> np.ndarray:
+            value = action.get(key, np.zeros(n))
+            return np.clip(real_array(value, (n,), f"action[{key!r}]", space), -1.0, 1.0)
+
+        out = dict(action)
+        out["position"] = to_normalised(position + self.reach * part("position", 3))
+        out["yaw"] = np.clip(yaw + part("yaw", 1), -1.0, 1.0)
+        out["tilt"] = np.clip(tilt + part("tilt", 2), -1.0, 1.0)
+        return out
 
 
 class VisionProposal(gym.Wrapper, gym.utils.RecordConstructorArgs):

@@ -60,7 +60,9 @@ MAY_IMPORT = {
         "world",
     },
     "strategies": {"envs", "geometry", "perception", "seeding", "vocabulary"},
-    "wrappers": {"envs", "geometry", "perception", "seeding", "strategies"},
+    "wrappers": {"envs", "errors", "geometry", "perception", "seeding", "strategies"},
+    # the hybrid-action policy for SB3's PPO (torch): the action layout of the envs
+    "hybrid_ppo": {"envs", "errors", "vocabulary"},
     "rollout": {
         "asm",
         "embodiments",

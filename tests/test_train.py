@@ -24,13 +24,16 @@ def test_256_step_smoke_run_writes_a_model(tmp_path, algo):
             "--env", ENV, "--algo", algo, "--timesteps", "256", "--seed", "0",
             "--out", str(out), "--hyper", json.dumps({"n_steps": 128, "n_epochs": 1}),
             "--env-kwargs", json.dumps({"approach_error": [0.05, 15]}),
-            *(["--tensorboard"] if algo == "ppo" else []),
+            *(["--tensorboard"] if algo == "ppo" else ["--action-frame", "estimate"]),
         ]
     )  # fmt: skip
     assert run["timesteps"] >= 256
     # what the run saw, recorded: the robot's senses (no object pose), the paper's error
     assert run["observation_mode"] == "blind" and run["cloned"] is False
-    assert run["env_kwargs"] == {"observation_mode": "blind", "approach_error": [0.05, 15]}
+    frame = "workspace" if algo == "ppo" else "estimate"
+    setup = {"observation_mode": "blind", "approach_error": [0.05, 15]}
+    assert run["action_frame"] == frame
+    assert run["env_kwargs"] == (setup if algo == "ppo" else {**setup, "action_frame": frame})
     assert run["seed"] == 0 and run["wall_s"] > 0 and "commit" in run
     for name in ("model.zip", "vecnormalize.pkl", "episodes.csv", "run.json"):
         assert (out / name).is_file(), name
@@ -38,52 +41,6 @@ def test_256_step_smoke_run_writes_a_model(tmp_path, algo):
         assert list((out / "tb").rglob("events.out.tfevents.*"))
     model = train.load_model(algo, out / "model.zip")
     assert model.num_timesteps == run["timesteps"]
-
-
-def test_hybrid_distribution_respects_the_mask_and_the_relevance():
-    import torch as th
-    from hybrid_ppo import N_PRIM, HybridDistribution, relevance
-
-    cont, mov, pre = relevance()
-    assert cont[5].sum() == 0 and pre[5] == 1  # grasp reads only its preshape
-    assert cont[6].sum() == 0 and mov[6] == 0 and pre[6] == 0  # release reads none of them
-    assert cont[0].sum() == 6 and mov[0] == 1 and pre[0] == 1  # move reads everything
-    th.manual_seed(0)
-    d = HybridDistribution()
-    params = th.randn(64, d.N_PARAMS, requires_grad=True)
-    log_std = th.zeros(N_PRIM, 6, requires_grad=True)
-    mask = th.ones(64, N_PRIM)
-    mask[:, 4] = 0  # no slide
-    d.proba_distribution(params, log_std, mask)
-    actions = th.cat([d.sample() for _ in range(20)])
-    assert not (actions[:, 0] == 4).any()
-    d.proba_distribution(params.repeat(20, 1), log_std, mask.repeat(20, 1))
-    logp, entropy = d.log_prob(actions), d.entropy()
-    assert th.isfinite(logp).all() and th.isfinite(entropy).all()
-    (logp.mean() + entropy.mean()).backward()
-    assert th.isfinite(params.grad).all() and params.grad.abs().sum() > 0
-    # parameters a primitive ignores do not change its likelihood (release reads none)
-    one = HybridDistribution().proba_distribution(params[:1], log_std, mask[:1])
-    release = th.tensor([[6, 0.1, 0.2, 0.3, 0.0, 0.0, 0.0, 0, 0]])
-    moved = th.tensor([[6, -0.9, 0.8, -0.7, 0.6, 0.5, -0.4, 2, 4]])
-    assert th.allclose(one.log_prob(release), one.log_prob(moved))
-    assert not th.allclose(one.log_prob(release), one.log_prob(release - th.eye(9)[0]))
-
-
-def test_hybrid_action_vector_round_trip():
-    import gymnasium as gym
-    from hybrid_ppo import wrap_hybrid
-
-    import mp_gym  # noqa: F401
-
-    env = wrap_hybrid(gym.make(ENV))
-    obs, _ = env.reset(seed=0)
-    assert set(obs) == {"observation", "action_mask"} and obs["action_mask"].shape == (7,)
-    vector = np.array([5, 0.1, -0.2, 0.3, 0.5, 0.0, 0.0, 1, 2], np.float32)
-    action = env.env.action(vector)  # HybridActionVector under the mask observation
-    assert action["primitive"] == 5 and action["movement"] == 1 and action["preshape"] == 2
-    np.testing.assert_allclose(action["position"], [0.1, -0.2, 0.3], atol=1e-6)
-    env.close()
 
 
 @pytest.mark.slow

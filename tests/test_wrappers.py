@@ -114,3 +114,59 @@ def test_a_bad_discrete_action_is_a_value_error_naming_the_space(bad):
         DiscretePrimitiveAction(_PrimitiveSpaceEnv()).action(bad)
     with pytest.raises(ValueError, match="position_bins"):
         DiscretePrimitiveAction(_PrimitiveSpaceEnv(), position_bins=1)
+
+
+_APPROACH = {"position": [0.05, -0.02, 0.2], "direction": [0.0, 0.0, -1.0], "yaw": 30.0}
+
+
+class _ApproachEnv(_PrimitiveSpaceEnv):
+    """A stand-in whose reset reports an approach estimate, and which records its actions."""
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.actions = []
+        return np.zeros(1, np.float32), {"approach": _APPROACH}
+
+    def step(self, action):
+        self.actions.append(action)
+        return np.zeros(1, np.float32), 0.0, False, False, {}
+
+
+def test_the_estimate_relative_action_is_zero_at_the_estimate():
+    from mp_gym.envs.spaces import MAX_YAW_DEG, to_normalised, to_world
+    from mp_gym.wrappers import EstimateRelativeAction
+
+    env = EstimateRelativeAction(_ApproachEnv(), reach=0.2)
+    env.reset(seed=0)
+    env.step({"primitive": 0})  # every pose key omitted: 0, the estimate
+    sent = env.unwrapped.actions[-1]
+    np.testing.assert_allclose(sent["position"], to_normalised([0.05, -0.02, 0.2]), atol=1e-6)
+    np.testing.assert_allclose(sent["yaw"], [30.0 / MAX_YAW_DEG])
+    np.testing.assert_allclose(sent["tilt"], [0.0, 0.0], atol=1e-12)
+    env.step({"primitive": 1, "position": [0.0, 0.0, 0.75], "yaw": [1.0], "tilt": [0.5, 0.0]})
+    sent = env.unwrapped.actions[-1]
+    np.testing.assert_allclose(to_world(sent["position"]), [0.05, -0.02, 0.35], atol=1e-6)
+    assert sent["yaw"][0] == 1.0 and sent["tilt"][0] == 0.5  # added, clipped to the range
+    _, _, _, _, _ = env.step({"primitive": 1, "position": [0.0, 0.0, 0.75]})
+    assert env.unwrapped.actions[-1]["primitive"] == 1
+
+
+def test_the_estimate_relative_action_refuses_what_it_cannot_place():
+    from mp_gym.errors import ParameterError
+    from mp_gym.wrappers import EstimateRelativeAction
+
+    with pytest.raises(ParameterError, match="reach"):
+        EstimateRelativeAction(_ApproachEnv(), reach=0.0)
+    env = EstimateRelativeAction(_ApproachEnv())
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step({"primitive": 0})
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="position"):
+        env.step({"primitive": 0, "position": [np.nan, 0.0, 0.0]})
+
+    class NoEstimate(_ApproachEnv):
+        def reset(self, *, seed=None, options=None):
+            return super().reset(seed=seed)[0], {}
+
+    with pytest.raises(ParameterError, match="GraspRobustness"):
+        EstimateRelativeAction(NoEstimate()).reset(seed=0)

@@ -1,5 +1,19 @@
 """A hybrid (parameterized) action policy for Stable-Baselines3's PPO on the Dict primitive action.
 
+The recipe, on any registered env (``baselines/train.py`` adds VecNormalize, the hyperparameters
+of its results and a warm start from the scripted planner)::
+
+    import gymnasium as gym
+    from stable_baselines3 import PPO
+
+    import mp_gym  # registers the envs
+    from mp_gym.hybrid_ppo import HybridPolicy, wrap_hybrid
+
+    env = wrap_hybrid(gym.make("GraspRobustness-Tombatossals-v0", observation_mode="blind"))
+    model = PPO(HybridPolicy, env, n_steps=256, batch_size=64)
+    model.learn(10_000)
+    model.save("hybrid.zip")  # PPO.load("hybrid.zip") once this module is imported
+
 SB3 has no parameterized-action support (sb3-contrib issue 65): its rollout buffers store actions
 as one float array (``get_action_dim`` refuses a Dict) and MaskablePPO masks only discrete spaces.
 So the design keeps SB3's PPO (its buffer, GAE, clipped loss, callbacks, saving, VecNormalize) and
@@ -43,6 +57,7 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from torch import nn
 
 from mp_gym.envs.spaces import MOVEMENT_LIST, PRESHAPE_LIST, PRIMITIVE_LIST
+from mp_gym.errors import ParameterError
 from mp_gym.vocabulary import PRIMITIVES, Kind
 
 N_PRIM, N_MOV, N_PRE, N_CONT = len(PRIMITIVE_LIST), len(MOVEMENT_LIST), len(PRESHAPE_LIST), 6
@@ -93,7 +108,10 @@ class HybridActionVector(gym.ActionWrapper):
     def action(self, action):
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.shape != (9,) or not np.isfinite(a).all():
-            raise ValueError(f"action of shape {a.shape}: expected {self.action_space}, finite")
+            raise ParameterError(
+                f"hybrid action of shape {a.shape}: expected {self.action_space}, every entry "
+                f"finite ([primitive | position (3) | yaw | tilt (2) | movement | preshape])"
+            )
         return {
             "primitive": int(np.clip(round(a[0]), 0, N_PRIM - 1)),
             "position": a[LAYOUT["position"]].astype(np.float32),
