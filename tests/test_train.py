@@ -105,6 +105,19 @@ def test_the_box_task_env_senses_no_object_poses_and_carries_the_vision_proposal
     blind.close()
 
 
+def test_learning_results_keep_runs_of_other_env_setups_apart(tmp_path):
+    import evaluate
+
+    results = tmp_path / "learning.json"
+    run = {"env": ENV, "algo": "hybrid_ppo", "seed": 0, "cloned": False}
+    blind = {"observation_mode": "blind"}
+    evaluate.merge(results, {**run, "env_kwargs": blind, "eval": 1})
+    evaluate.merge(results, {**run, "env_kwargs": {**blind, "action_frame": "estimate"}})
+    evaluate.merge(results, {**run, "env_kwargs": blind, "eval": 2})  # replaces the first
+    runs = json.loads(results.read_text())["runs"]
+    assert len(runs) == 2 and {r.get("eval") for r in runs} == {2, None}
+
+
 def test_every_task_env_senses_no_object_pose_unless_asked():
     import gymnasium as gym
     import train
