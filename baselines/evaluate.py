@@ -321,6 +321,8 @@ def merge(results: Path, entry: dict) -> None:
 
 
 def main(argv=None) -> dict | None:
+    from train import json_object
+
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--model", type=Path, help="a run directory of train.py")
     p.add_argument("--env", type=env_id_argument, help="env id (default: the model's)")
@@ -338,7 +340,7 @@ def main(argv=None) -> dict | None:
     )
     p.add_argument(
         "--env-kwargs",
-        type=json.loads,
+        type=json_object,
         default=None,
         help="JSON keyword arguments of gymnasium.make for every policy (default: the trained "
         "run's, else none; observation_mode defaults to train.OBSERVATION_MODE)",

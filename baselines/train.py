@@ -128,6 +128,20 @@ def task_env(env_id: str, action_frame: str = "workspace", **kwargs) -> gym.Env:
     return TaskOutcome(env)
 
 
+def json_object(text: str) -> dict:
+    """An argparse ``type``: a JSON object (``--env-kwargs``), else a usage error saying so."""
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r} is not JSON ({exc.msg})") from None
+    if not isinstance(value, dict):
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected a JSON object of keyword arguments, e.g. "
+            "'{\"approach_error\": [0.05, 15]}'"
+        )
+    return value
+
+
 def env_setup(env_kwargs: dict | None, action_frame: str | None = None) -> dict:
     """A run's :func:`task_env` keyword arguments (gymnasium.make's, and ``action_frame`` where
     not the workspace) with the observation mode made explicit, for its record."""
@@ -460,7 +474,7 @@ def parse_args(argv=None):
     p.add_argument("--bc-epochs", type=int, default=200, help="passes over the demonstrations")
     p.add_argument(
         "--env-kwargs",
-        type=json.loads,
+        type=json_object,
         default={},
         help='JSON keyword arguments of gymnasium.make, e.g. {"approach_error": [0.05, 15]}; '
         f'observation_mode defaults to "{OBSERVATION_MODE}" (what the robot senses)',
@@ -472,7 +486,12 @@ def parse_args(argv=None):
         help="estimate: the action's pose relative to the task's perception estimate "
         "(mp_gym.wrappers.EstimateRelativeAction; GraspRobustness)",
     )
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    if args.bc_episodes > 0 and args.algo != "hybrid_ppo":
+        p.error("--bc-episodes: only with --algo hybrid_ppo")
+    if args.bc_episodes > 0 and args.action_frame != "workspace":
+        p.error("--bc-episodes: the planner acts in the workspace frame only")
+    return args
 
 
 def main(argv=None) -> dict:
@@ -493,10 +512,6 @@ def main(argv=None) -> dict:
     t0 = time.time()
     bc = None
     if args.bc_episodes > 0:
-        if args.algo != "hybrid_ppo":
-            raise SystemExit("--bc-episodes: only with --algo hybrid_ppo")
-        if args.action_frame != "workspace":
-            raise SystemExit("--bc-episodes: the planner acts in the workspace frame only")
         gamma = {**HYPERS[args.algo], **overrides}["gamma"]
         demos = planner_demonstrations(
             args.env, args.bc_episodes, 100_000 + args.seed, gamma, args.n_envs, env_kwargs

@@ -157,3 +157,21 @@ def test_a_bad_env_id_is_a_usage_error_not_a_traceback(script):
     )
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert "did you mean 'BoxEmpty-Tombatossals-v0'" in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("extra", "says"),
+    [
+        (["--env-kwargs", "{approach_error: 1}"], "is not JSON"),
+        (["--env-kwargs", "[0.05, 15]"], "expected a JSON object"),
+        (["--bc-episodes", "2"], "only with --algo hybrid_ppo"),
+        (["--algo", "hybrid_ppo", "--bc-episodes", "2", "--action-frame", "estimate"], "workspace"),
+    ],
+)
+def test_bad_training_options_are_usage_errors_that_say_why(capsys, extra, says):
+    import train
+
+    argv = ["--env", ENV, "--algo", "ppo", "--timesteps", "1", "--out", "/tmp/x", *extra]
+    with pytest.raises(SystemExit) as exit_:
+        train.parse_args(argv)
+    assert exit_.value.code == 2 and says in capsys.readouterr().err
