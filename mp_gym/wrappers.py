@@ -21,6 +21,7 @@ from mp_gym.envs.spaces import (
     MOVEMENT_LIST,
     PRESHAPE_LIST,
     PRIMITIVE_LIST,
+    box_entry,
     real_array,
     tilt_to_normalised,
     to_normalised,
@@ -174,15 +175,12 @@ class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
             return action  # the env's own check names what is wrong
         position, yaw, tilt = self._origin
         space = self.action_space
-
-        def part(key: str, n: int) -> np.ndarray:
-            value = action.get(key, np.zeros(n))
-            return np.clip(real_array(value, (n,), f"action[{key!r}]", space), -1.0, 1.0)
-
         out = dict(action)
-        out["position"] = to_normalised(position + self.reach * part("position", 3))
-        out["yaw"] = np.clip(yaw + part("yaw", 1), -1.0, 1.0)
-        out["tilt"] = np.clip(tilt + part("tilt", 2), -1.0, 1.0)
+        out["position"] = to_normalised(
+            position + self.reach * box_entry(action, "position", (3,), space)
+        )
+        out["yaw"] = np.clip(yaw + box_entry(action, "yaw", (1,), space), -1.0, 1.0)
+        out["tilt"] = np.clip(tilt + box_entry(action, "tilt", (2,), space), -1.0, 1.0)
         return out
 
 

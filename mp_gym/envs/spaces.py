@@ -143,7 +143,9 @@ def _discrete(action: Mapping, key: str, n: int, space) -> int:
     return min(max(int(number), 0), n - 1)
 
 
-def _box(action: Mapping, key: str, shape: tuple, space) -> np.ndarray:
+def box_entry(action: Mapping, key: str, shape: tuple, space) -> np.ndarray:
+    """``action[key]`` (its zero where omitted) checked by :func:`real_array`, clipped to
+    [-1, 1]."""
     value = action.get(key, np.zeros(shape, np.float32))
     return np.clip(real_array(value, shape, f"action[{key!r}]", space), -1.0, 1.0)
 
@@ -162,9 +164,9 @@ def decode_action(action, space: spaces.Dict) -> tuple[Primitive, dict]:
             f"the action space is {space}"
         )
     primitive = PRIMITIVE_LIST[_discrete(action, "primitive", len(PRIMITIVE_LIST), space)]
-    position = to_world(_box(action, "position", (3,), space))
-    yaw = float(_box(action, "yaw", (1,), space)[0]) * MAX_YAW_DEG
-    tilt = _box(action, "tilt", (2,), space) * MAX_TILT_DEG
+    position = to_world(box_entry(action, "position", (3,), space))
+    yaw = float(box_entry(action, "yaw", (1,), space)[0]) * MAX_YAW_DEG
+    tilt = box_entry(action, "tilt", (2,), space) * MAX_TILT_DEG
     movement = MOVEMENT_LIST[_discrete(action, "movement", len(MOVEMENT_LIST), space)]
     preshape = PRESHAPE_LIST[_discrete(action, "preshape", len(PRESHAPE_LIST), space)]
     params: dict = {}
