@@ -29,8 +29,8 @@ SCENE = Path(__file__).resolve().parent / "assets" / "ur5e_sdh" / "scene.xml"
 #: The robust grasp's state timeout when a state sets none (as Tombatossals': it retries up to 4
 #: times); its own budget ends 1 s earlier.
 ROBUST_GRASP_TIMEOUT = 25.0
-#: Proximal joint angles (rad; the distal joints follow at 1.2 rad more, the model's curl
-#: synergy). Grasp preshapes: the proximal links turned 0.45 outwards, 113 mm between the
+#: Proximal joint angles (rad; the distal joints follow at 0.45 rad - 0.25 x it, the model's
+#: curl synergy). Grasp preshapes: the proximal links turned 0.45 outwards, 120 mm between the
 #: fingertip pads. Open: turned 0.6 outwards, so the distal links hang straight down, a paddle
 #: that pushes an object square on (the grasp preshape's inclined fingertips pressed a pushed box
 #: down into the table, up to the 40 N collision limit). Hook: the fingers folded in (the hook

@@ -200,11 +200,13 @@
     <!-- SDH2 axis 0: one motor turns fingers 1 and 3 (here f1, f2) about their own axes, opposite ways -->
     <joint name="spread_coupling" joint1="hand_f2_spread" joint2="hand_f1_spread" polycoef="0 1 0 0 0" solref="0.005 1"/>
     <!-- the curl synergy (approximated: the SDH2 drives its distal joints independently): each
-         distal joint = 1.2 rad + its proximal joint, so a closing fingertip rises off a support
-         instead of digging into it -->
-    <joint name="f1_curl" joint1="hand_f1_distal" joint2="hand_f1_proximal" polycoef="1.2 1 0 0 0" solref="0.005 1"/>
-    <joint name="f2_curl" joint1="hand_f2_distal" joint2="hand_f2_proximal" polycoef="1.2 1 0 0 0" solref="0.005 1"/>
-    <joint name="thumb_curl" joint1="hand_thumb_distal" joint2="hand_thumb_proximal" polycoef="1.2 1 0 0 0" solref="0.005 1"/>
+         distal joint = 0.45 rad - 0.25 x its proximal joint, so the distal phalanx turns in at
+         0.75 of the proximal's rate, from straight down in the open hand (proximal -0.6) to
+         0.45 rad in with the proximal links straight down: the closing fingertips keep their
+         height within 5 mm, and their pads meet a low object below its equator -->
+    <joint name="f1_curl" joint1="hand_f1_distal" joint2="hand_f1_proximal" polycoef="0.45 -0.25 0 0 0" solref="0.005 1"/>
+    <joint name="f2_curl" joint1="hand_f2_distal" joint2="hand_f2_proximal" polycoef="0.45 -0.25 0 0 0" solref="0.005 1"/>
+    <joint name="thumb_curl" joint1="hand_thumb_distal" joint2="hand_thumb_proximal" polycoef="0.45 -0.25 0 0 0" solref="0.005 1"/>
   </equality>
 
   <actuator>
