@@ -255,7 +255,7 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
     import matplotlib.pyplot as plt
 
     def run_name(run: dict) -> str:
-        return run["algo"] + ("+bc" if run.get("behaviour_cloning") else "")
+        return f"{run['algo']}{'+bc' if run.get('behaviour_cloning') else ''} seed {run['seed']}"
 
     runs = [(d, json.loads((d / "run.json").read_text())) for d in run_dirs]
     # the evaluations of these runs only (learning.json also holds other runs)
@@ -265,6 +265,7 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
     fig, axes = plt.subplots(1, len(envs), figsize=(6 * len(envs), 4), squeeze=False)
     for ax, env_id in zip(axes[0], envs, strict=True):
         box = env_id.startswith("BoxEmpty")
+        colours: dict[str, str] = {}  # a run's evaluation drawn in the colour of its curve
         for d, run in runs:
             if run["env"] != env_id:
                 continue
@@ -275,7 +276,8 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
             window = max(1, min(100, len(y) // 5))
             smooth = np.convolve(y, np.ones(window) / window, mode="valid")
             label = f"{run_name(run)} (training episodes, window {window})"
-            ax.plot(ep["timesteps"][window - 1 :], smooth, label=label)
+            (line,) = ax.plot(ep["timesteps"][window - 1 :], smooth, label=label)
+            colours[run_name(run)] = line.get_color()
         refs = False
         for entry in known:
             if (entry["env"], run_name(entry), entry["timesteps"]) not in plotted or entry[
@@ -288,7 +290,13 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
                 if name in evals:
                     marker = "o" if name == "trained" else "x"
                     label = f"{run_name(entry)} eval, {'mean' if marker == 'o' else 'sampled'}"
-                    ax.scatter([entry["timesteps"]], [evals[name][key]], marker=marker, label=label)
+                    ax.scatter(
+                        [entry["timesteps"]],
+                        [evals[name][key]],
+                        marker=marker,
+                        label=label,
+                        color=colours.get(run_name(entry)),
+                    )
             for name, style in (("random", ":"), ("scripted", "--")):
                 if name in evals and not refs:
                     ax.axhline(evals[name][key], ls=style, color="grey", lw=1, label=f"{name} eval")

@@ -501,7 +501,8 @@ def main(argv=None) -> dict:
     torch.set_num_threads(1)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
-    started_on = code_hash()
+    # the code and commit the run starts from (a commit made while it trains is not its code)
+    started_on, started_at = code_hash(), git_state()[0]
     overrides = json.loads(args.hyper)
     env_kwargs = env_setup(args.env_kwargs, args.action_frame)
     venv = normalize(
@@ -549,7 +550,7 @@ def main(argv=None) -> dict:
         "n_envs": args.n_envs,
         "hyperparameters": json.loads(json.dumps(hyper, default=str)),
         "code_hash": started_on,
-        "commit": git_state()[0],
+        "commit": started_at,
         "observation_mode": env_kwargs["observation_mode"],
         "action_frame": args.action_frame,
         "env_kwargs": env_kwargs,
