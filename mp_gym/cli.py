@@ -239,6 +239,8 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
             argv += [flag, str(value)]
     if args.quiet:
         argv.append("--quiet")
+    if args.resume:
+        argv.append("--resume")
     walls: dict[str, dict] = {}
     for name in targets:
         summary, files = run_experiment(
@@ -253,6 +255,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
             progress=not args.quiet,
             command=shlex.join(argv),
             embodiment=args.embodiment,
+            resume=args.resume,
         )
         for path in files:
             print(f"wrote {path}")
@@ -430,6 +433,12 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("--backend", choices=("local", "ray"), default="local")
     exp.add_argument("--address", metavar="ADDR", help="Ray cluster address (--backend ray)")
     exp.add_argument("--quiet", action="store_true", help="no progress bar")
+    exp.add_argument(
+        "--resume",
+        action="store_true",
+        help="run only the trials that --out's journal (NAME.trials.jsonl, one line per finished "
+        "trial) does not hold from this commit, e.g. after an interrupted run or to add seeds",
+    )
     exp.add_argument(
         "--embodiment",
         metavar="NAME",

@@ -28,7 +28,11 @@ def test_cross_embodiment_small_run_writes_its_schema(tmp_path):
         assert entry["runs"] == 1 and entry["success"] == 1 and entry["verified"] == 1
         assert entry["success_ci95"] == [0.207, 1.0]  # Wilson, 1 of 1
         assert entry["per_seed"] == {"0": {"runs": 1, "success": 1, "verified": 1}}
-    assert {p.name for p in files} == {"cross_embodiment.json", "cross_embodiment.md"}
+    assert {p.name for p in files} == {
+        "cross_embodiment.json",
+        "cross_embodiment.md",
+        "cross_embodiment.trials.jsonl",
+    }
     assert summary["provenance"]["workers"] == 2
     assert set(data["provenance"]) >= PROVENANCE and data["provenance"]["seeds"] == [0]
     assert data["seeds"] == [0] and data["seed"] == 0
@@ -150,7 +154,12 @@ def test_box_empty_pools_seeds_with_intervals(canned, tmp_path):
         in md
     )
     assert "Per seed:" in md and " s wall, workers: 1; " in md
-    assert {p.name for p in files} == {"box_empty.json", "box_empty.md", "box_empty.png"}
+    assert {p.name for p in files} == {
+        "box_empty.json",
+        "box_empty.md",
+        "box_empty.png",
+        "box_empty.trials.jsonl",
+    }
     saved = json.loads((tmp_path / "box_empty.json").read_text())
     assert saved["strategies"] == json.loads(json.dumps(summary["strategies"]))
 
@@ -296,6 +305,79 @@ def test_cli_seed_and_seeds_together_is_a_usage_error(canned, capsys):
         main(["experiment", "box-empty", "--seeds", "0,,1"])
     assert exit_.value.code == 2
     assert canned == []
+
+
+def _at_commit(monkeypatch, commit: str = "a" * 40, dirty: bool = False) -> None:
+    """The provenance reads ``commit`` (``dirty``: with uncommitted changes) as the checkout's."""
+    from mp_gym import provenance
+
+    monkeypatch.setattr(provenance, "git_state", lambda path=None: (commit, dirty))
+
+
+def test_a_stopped_run_resumes_from_its_journal(canned, tmp_path, monkeypatch):
+    _at_commit(monkeypatch)
+    kwargs = dict(trials=2, workers=1, out=tmp_path, progress=False)
+    full, _ = run_experiment("box-empty", seeds=[0, 1], **kwargs)
+    journal = runner.journal_path(tmp_path, "box-empty")
+    lines = journal.read_text().splitlines()
+    assert len(lines) == len(canned) == 12  # one line per trial, as each finished
+    record = json.loads(lines[0])
+    assert record["commit"] == "a" * 40 and record["dirty"] is False
+    assert set(record) == {"spec", "result", "wall_s", "commit", "dirty", "cpu"}
+    assert record["spec"] == canned[0] and record["result"]["attempts"] > 0
+    # stopped after 5 trials, while the 6th line was being written
+    journal.write_text("\n".join(lines[:5]) + "\n" + lines[5][:40])
+    canned.clear()
+    resumed, _ = run_experiment("box-empty", seeds=[0, 1], resume=True, **kwargs)
+    assert len(canned) == 7  # only the trials not recorded
+    assert _deterministic(json.loads(json.dumps(resumed))) == _deterministic(
+        json.loads(json.dumps(full))
+    )
+    assert resumed["provenance"]["resumed"]["trials"] == 5
+    assert len(resumed["timing"]["trial_wall_s"]) == 12
+    assert [json.loads(x) for x in journal.read_text().splitlines()[:5]] == [
+        json.loads(x) for x in lines[:5]
+    ]  # the cut line dropped, the new ones after the kept
+    assert len(journal.read_text().splitlines()) == 12
+    # a seed more: only its trials run, the others come from the journal
+    canned.clear()
+    more, _ = run_experiment("box-empty", seeds=[0, 1, 2], resume=True, **kwargs)
+    assert {spec["experiment_seed"] for spec in canned} == {2} and len(canned) == 6
+    assert more["provenance"]["resumed"]["trials"] == 12 and more["seeds"] == [0, 1, 2]
+    # without --resume a run starts over
+    canned.clear()
+    run_experiment("box-empty", seeds=[0], **kwargs)
+    assert len(canned) == 6 and len(journal.read_text().splitlines()) == 6
+
+
+def test_resume_refuses_trials_of_other_code(canned, tmp_path, monkeypatch, capsys):
+    _at_commit(monkeypatch)
+    kwargs = dict(trials=1, workers=1, out=tmp_path, progress=False, resume=True)
+    run_experiment("box-empty", **kwargs)
+    journal = runner.journal_path(tmp_path, "box-empty")
+    before = journal.read_text()
+    canned.clear()
+    _at_commit(monkeypatch, "b" * 40)
+    with pytest.raises(MpGymError, match="recorded by commit aaaaaaaaaa, this is bbbbbbbbbb"):
+        run_experiment("box-empty", **kwargs)
+    _at_commit(monkeypatch, "a" * 40, dirty=True)
+    with pytest.raises(MpGymError, match="uncommitted changes: a journal's trials are reused"):
+        run_experiment("box-empty", **kwargs)
+    _at_commit(monkeypatch, None, None)
+    with pytest.raises(MpGymError, match="not a git checkout"):
+        run_experiment("box-empty", **kwargs)
+    _at_commit(monkeypatch)
+    journal.write_text("{}\n" + before)
+    with pytest.raises(MpGymError, match=r"trials.jsonl:1: not a trial record"):
+        run_experiment("box-empty", **kwargs)
+    journal.write_text(before)
+    assert canned == [] and journal.read_text() == before  # nothing ran, nothing lost
+    with pytest.raises(MpGymError, match="give --out"):
+        run_experiment("box-empty", trials=1, workers=1, progress=False, resume=True)
+    assert main(["experiment", "box-empty", "--trials", "1", "--resume", "--quiet"]) == 2
+    assert "give --out" in capsys.readouterr().err
+    rc = main(["experiment", "box-empty", "--trials", "1", "--out", str(tmp_path), "--resume"])
+    assert rc == 0 and canned == []  # all recorded already
 
 
 def _unwritable(monkeypatch, path):

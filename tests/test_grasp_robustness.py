@@ -26,6 +26,7 @@ def test_small_run_writes_the_schema(tmp_path, monkeypatch):
         "grasp_robustness.json",
         "grasp_robustness.md",
         "grasp_robustness.png",
+        "grasp_robustness.trials.jsonl",
     }
     for doc in (summary, saved):
         assert set(doc["conditions"]) == set(CONDITIONS)

@@ -5,6 +5,11 @@ The trials of every seed run as one list: the costliest first (where the experim
 which are, ``expected_cost(spec)``), their results gathered in spec order, so that the JSON is
 the same for any number of workers. Only ``"provenance"`` and ``"timing"`` differ between two
 runs of the same seeds.
+
+With ``out``, every trial's result is appended to ``<out>/<name>.trials.jsonl`` as it finishes
+(the journal): a run stopped part way (a machine lost, Ctrl-C, a session's end) keeps what it
+did, and the same run with ``resume=True`` (``--resume``) runs only the trials the journal does
+not hold, on the commit that wrote it, then writes the results of all of them.
 """
 
 from __future__ import annotations
@@ -105,6 +110,60 @@ def _schedule(module: ModuleType, specs: Sequence[dict]) -> list[int]:
     return sorted(order, key=lambda i: -float(cost(specs[i])))  # stable: ties in spec order
 
 
+def journal_path(out: str | os.PathLike, name: str) -> Path:
+    """Where a run with ``out`` records each trial as it finishes."""
+    return Path(out) / f"{name.replace('-', '_')}.trials.jsonl"
+
+
+def _spec_key(spec: dict) -> str:
+    return json.dumps(spec, sort_keys=True, default=str)
+
+
+def _plain(value):
+    """JSON for NumPy scalars and arrays in a trial's result."""
+    return value.tolist() if hasattr(value, "tolist") else str(value)
+
+
+def _read_journal(path: Path, origin: dict) -> list[dict]:
+    """The records of ``path`` (none if it does not exist), checked to come from the code that
+    runs now: the same commit, with no uncommitted changes on either side. A last line cut
+    short (the run stopped while writing it) is dropped."""
+    if not path.exists():
+        return []
+    if origin["commit"] is None or origin["dirty"] is not False:
+        why = "this is not a git checkout" if origin["commit"] is None else "uncommitted changes"
+        raise MpGymError(
+            f"--resume: {why}: a journal's trials are reused only on the commit that ran them, "
+            "with a clean tree (commit the changes, or run without --resume to start over)"
+        )
+    lines = path.read_text().splitlines()
+    records = []
+    for number, line in enumerate(lines, 1):
+        try:
+            record = json.loads(line)
+            whole = isinstance(record, dict) and {"spec", "result", "wall_s", "commit"} <= set(
+                record
+            )
+        except ValueError:
+            whole = False
+        if not whole:
+            if number == len(lines):
+                break
+            raise MpGymError(
+                f"{path}:{number}: not a trial record; remove the journal to start over"
+            )
+        commit = record["commit"]
+        if commit != origin["commit"] or record.get("dirty") is not False:
+            raise MpGymError(
+                f"{path}:{number}: recorded by commit {str(commit)[:10]}"
+                f"{' with uncommitted changes' if record.get('dirty') is not False else ''}, "
+                f"this is {origin['commit'][:10]}: check that commit out to resume it, or run "
+                "without --resume to start over"
+            )
+        records.append(record)
+    return records
+
+
 def _timed(function: Callable, spec: dict) -> tuple[dict, float]:
     start = time.perf_counter()
     result = function(spec)
@@ -118,16 +177,18 @@ def _pool_map(
     workers: int,
     progress: bool,
     label: str,
+    finished: Callable[[int, dict, float], None] = lambda i, result, wall: None,
 ) -> tuple[list[dict], list[float]]:
     from tqdm import tqdm
 
-    bar = tqdm(total=len(specs), desc=label, unit="trial", disable=not progress, leave=True)
+    bar = tqdm(total=len(order), desc=label, unit="trial", disable=not progress, leave=True)
     results: list[dict | None] = [None] * len(specs)
     seconds = [0.0] * len(specs)
     try:
         if workers <= 1:
             for i in order:
                 results[i], seconds[i] = _timed(function, specs[i])
+                finished(i, results[i], seconds[i])
                 bar.update()
         else:
             import multiprocessing as mp
@@ -139,6 +200,7 @@ def _pool_map(
                     _indexed, [(function, i, specs[i]) for i in order]
                 ):
                     results[i], seconds[i] = result, wall
+                    finished(i, result, wall)
                     bar.update()
     finally:
         bar.close()
@@ -157,6 +219,7 @@ def _ray_map(
     address: str | None,
     progress: bool,
     label: str,
+    finished: Callable[[int, dict, float], None] = lambda i, result, wall: None,
 ) -> tuple[list[dict], list[float]]:
     try:
         import ray
@@ -172,12 +235,13 @@ def _ray_map(
         pending = {remote.remote(function, specs[i]): i for i in order}
         results: list[dict | None] = [None] * len(specs)
         seconds = [0.0] * len(specs)
-        with tqdm(total=len(specs), desc=label, unit="trial", disable=not progress) as bar:
+        with tqdm(total=len(order), desc=label, unit="trial", disable=not progress) as bar:
             while pending:
                 done, _ = ray.wait(list(pending), num_returns=1)
                 for ref in done:
                     i = pending.pop(ref)
                     results[i], seconds[i] = ray.get(ref)
+                    finished(i, results[i], seconds[i])
                     bar.update()
         return results, seconds  # type: ignore[return-value]
     finally:
@@ -198,6 +262,7 @@ def run_experiment(
     progress: bool = True,
     command: str | None = None,
     embodiment: str | None = None,
+    resume: bool = False,
 ) -> tuple[dict, list[Path]]:
     """Run experiment ``name``; returns its summary and the files written (none without ``out``).
 
@@ -211,6 +276,8 @@ def run_experiment(
         command: what ran it, for the provenance (default: this Python call).
         embodiment: the robot, for an experiment that takes one (grasp-robustness: its
             ``trial_specs`` has an ``embodiment`` argument); None: the experiment's own.
+        resume: reuse the trials recorded in ``out``'s journal (:func:`journal_path`) by this
+            commit and run only the others; without it, a run starts its journal afresh.
 
     Everything is checked (name, trials, seeds, backend, ``out``) before the first trial runs.
     """
@@ -223,6 +290,8 @@ def run_experiment(
         raise MpGymError(f"unknown backend '{backend}'; valid: local, ray")
     if out is not None:
         check_out_dir(out, name)
+    elif resume:
+        raise MpGymError("--resume reads the trials recorded under --out DIR: give --out")
     if command is None:
         command = (
             f"mp_gym.experiments.runner.run_experiment({name!r}, trials={n}, "
@@ -243,26 +312,62 @@ def run_experiment(
         options["embodiment"] = embodiment
     specs = [spec for s in seed_values for spec in module.trial_specs(n, s, **options)]
     _check_distinct(specs)
-    order = _schedule(module, specs)
-    cores = os.cpu_count() or 1
-    # never more processes than trials or cores: more only share the same cores
-    workers = min(cores if workers is None else max(1, int(workers)), cores, len(specs))
     from mp_gym.provenance import provenance
 
     # the commit and the tree as the trials start: a commit made while they run is not theirs
-    origin = provenance(
-        seeds=seed_values, workers=workers if backend == "local" else "ray", command=command
-    )
+    origin = provenance(seeds=seed_values, command=command)
+    journal = journal_path(out, name) if out is not None else None
+    records = _read_journal(journal, origin) if resume else []
+    recorded = {_spec_key(r["spec"]): r for r in records}
+    reused = [i for i, spec in enumerate(specs) if _spec_key(spec) in recorded]
+    skip = set(reused)
+    order = [i for i in _schedule(module, specs) if i not in skip]
+    cores = os.cpu_count() or 1
+    # never more processes than trials or cores: more only share the same cores
+    workers = min(cores if workers is None else max(1, int(workers)), cores, max(1, len(order)))
+    origin["workers"] = workers if backend == "local" else "ray"
+    log = None
+    if journal is not None:
+        # the records kept (a cut-short last line dropped), then one line per finished trial
+        log = journal.open("w")
+        log.writelines(json.dumps(r, default=_plain) + "\n" for r in records)
+        log.flush()
+
+    def finished(i: int, result: dict, wall: float) -> None:
+        if log is not None:
+            record = {"spec": specs[i], "result": result, "wall_s": round(wall, 3)}
+            record |= {k: origin[k] for k in ("commit", "dirty", "cpu")}
+            log.write(json.dumps(record, default=_plain) + "\n")
+            log.flush()
+
     start = time.perf_counter()
-    if backend == "ray":
-        results, seconds = _ray_map(module.run_trial, specs, order, address, progress, name)
-    else:
-        results, seconds = _pool_map(module.run_trial, specs, order, workers, progress, name)
+    try:
+        if backend == "ray":
+            results, seconds = _ray_map(
+                module.run_trial, specs, order, address, progress, name, finished
+            )
+        else:
+            results, seconds = _pool_map(
+                module.run_trial, specs, order, workers, progress, name, finished
+            )
+    finally:
+        if log is not None:
+            log.close()
     wall = time.perf_counter() - start
+    for i in reused:
+        record = recorded[_spec_key(specs[i])]
+        results[i], seconds[i] = record["result"], float(record["wall_s"])
     for result in results:
         result.pop("wall_s", None)  # not deterministic: only in "timing"
     summary = module.summarize(results, seed_values)
     summary["provenance"] = {**origin, "wall_s": round(wall, 2), "backend": backend}
+    if reused:
+        # wall_s is this run's; the reused trials ran before, maybe on other machines
+        summary["provenance"]["resumed"] = {
+            "trials": len(reused),
+            "cpus": sorted({str(recorded[_spec_key(specs[i])].get("cpu")) for i in reused}),
+            "worker_s": round(sum(seconds[i] for i in reused), 2),
+        }
     summary["timing"] = {
         "worker_s": round(sum(seconds), 2),
         "trial_wall_s": [round(s, 2) for s in seconds],  # in the order of "trials" / "runs"
@@ -273,5 +378,5 @@ def run_experiment(
         out_dir.mkdir(parents=True, exist_ok=True)
         path = out_dir / f"{name.replace('-', '_')}.json"
         path.write_text(json.dumps(summary, indent=2) + "\n")
-        files = [path, *module.write_report(summary, out_dir)]
+        files = [path, *module.write_report(summary, out_dir), journal]
     return summary, files
