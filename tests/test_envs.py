@@ -197,9 +197,15 @@ def test_scripted_grasp_succeeds_on_both_robots():
         assert terminated and info["is_success"] and reward > 0.9, (robot, info)
 
 
+#: Primitives of a random-action episode: BoxEmpty's 150 (2-5 min a robot on 2 GHz) add no
+#: kind of action the first 40 do not have.
+RANDOM_EPISODE_STEPS = 40
+
+
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_a_random_action_episode_runs_to_its_end(env_id):
-    env = gym.make(env_id)
+    limit = gym.spec(env_id).max_episode_steps
+    env = gym.make(env_id, max_episode_steps=min(limit, RANDOM_EPISODE_STEPS))
     env.action_space.seed(11)
     obs, info = env.reset(seed=11)
     events, steps = set(), 0

@@ -58,6 +58,10 @@ def _marker_trial(trial: int, hook=None):
 TRIALS = 20
 
 
+#: one worker runs the marker's trials once (pytest-xdist's loadgroup)
+pytestmark = pytest.mark.xdist_group("test_grasp_thin")
+
+
 @pytest.fixture(scope="module")
 def marker_trials():
     """The experiment's first ``TRIALS`` robust marker trials, each with its grasp, success and

@@ -15,19 +15,19 @@ ENV = "GraspRobustness-Tombatossals-v0"
 
 
 @pytest.mark.parametrize("algo", ["ppo", "hybrid_ppo"])
-def test_256_step_smoke_run_writes_a_model(tmp_path, algo):
+def test_a_smoke_run_trains_and_writes_a_model(tmp_path, algo):
     import train
 
     out = tmp_path / algo
     run = train.main(
         [
-            "--env", ENV, "--algo", algo, "--timesteps", "256", "--seed", "0",
-            "--out", str(out), "--hyper", json.dumps({"n_steps": 128, "n_epochs": 1}),
+            "--env", ENV, "--algo", algo, "--timesteps", "64", "--seed", "0",
+            "--out", str(out), "--hyper", json.dumps({"n_steps": 32, "n_epochs": 1}),
             "--env-kwargs", json.dumps({"approach_error": [0.05, 15]}),
             *(["--tensorboard"] if algo == "ppo" else ["--action-frame", "estimate"]),
         ]
     )  # fmt: skip
-    assert run["timesteps"] >= 256
+    assert run["timesteps"] >= 64  # two rollouts: PPO updated the policy in between
     # what the run saw, recorded: the robot's senses (no object pose), the paper's error
     assert run["observation_mode"] == "blind" and run["cloned"] is False
     frame = "workspace" if algo == "ppo" else "estimate"

@@ -12,6 +12,10 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+#: one worker builds the wheel and its venv once (pytest-xdist's loadgroup)
+pytestmark = pytest.mark.xdist_group("test_wheel")
+
+
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
     pytest.importorskip("build")
