@@ -321,27 +321,26 @@ def bench_experiment(name: str, *, trials: int = 1, workers=(1, 2)) -> dict[str,
 
 
 def machine() -> dict[str, Any]:
+    """Where the figures come from: the provenance (commit, command, CPU, versions) and the
+    machine's cores, load, OS and the date."""
     import gymnasium
-    import mujoco
 
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    from mp_gym.provenance import provenance
+
+    origin = provenance()
     load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
     return {
-        "cpu": cpu,
+        "cpu": origin["cpu"],
         "cores": os.cpu_count(),
         "load_avg_1m": round(load[0], 2),
         "os": platform.platform(),
-        "python": platform.python_version(),
-        "mujoco": mujoco.__version__,
-        "numpy": np.__version__,
+        "python": origin["python"],
+        "mujoco": origin["mujoco"],
+        "numpy": origin["numpy"],
         "gymnasium": gymnasium.__version__,
+        "commit": origin["commit"],
+        "dirty": origin["dirty"],
+        "command": origin["command"],
         "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
     }
 
@@ -402,7 +401,8 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
         "",
         f"Machine: {m['cpu']}, {m['cores']} cores (shared: 1-min load {m['load_avg_1m']}), "
         f"{m['os']}; Python {m['python']}, MuJoCo {m['mujoco']}, NumPy {m['numpy']}, "
-        f"Gymnasium {m['gymnasium']}; {m['date']}.",
+        f"Gymnasium {m['gymnasium']}; commit {str(m.get('commit'))[:10]}"
+        f"{' (uncommitted changes)' if m.get('dirty') else ''}; {m['date']}.",
         "",
         "**ratio** = physics steps/s inside `env.step` (scripted pick, place, release, push, "
         "slide; the step call's whole wall time) / raw `mj_step` steps/s of the same model "

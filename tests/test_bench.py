@@ -32,6 +32,6 @@ def test_bench_one_env_writes_json_and_markdown(tmp_path):
     assert env["primitives"]["grasp"]["count"] == 1
     # raw mj_step replayed the env's own physics bitwise: both sides of the ratio did the same work
     assert env["replay_exact"] is True and env["deterministic"] is True
-    for key in ("cpu", "cores", "python", "mujoco", "date"):
+    for key in ("cpu", "cores", "python", "mujoco", "date", "commit", "dirty", "command"):
         assert key in result["machine"]
     assert "GraspRobustness-Melfa-v0" in md.read_text()

@@ -86,7 +86,7 @@ MAY_IMPORT = {
         "rollout",
         "strategies",
     },
-    "bench": {"envs", "experiments", "mujoco", "robot"},
+    "bench": {"envs", "experiments", "mujoco", "provenance", "robot"},
     "draw": {"asm", "errors", "recording", "vocabulary"},
     "reference": {"embodiments", "envs", "wrappers"},
     "cli": {
