@@ -370,6 +370,12 @@ def test_resume_refuses_trials_of_other_code(canned, tmp_path, monkeypatch, caps
     journal.write_text("{}\n" + before)
     with pytest.raises(MpGymError, match=r"trials.jsonl:1: not a trial record"):
         run_experiment("box-empty", **kwargs)
+    first, *others = before.splitlines()
+    record = json.loads(first)
+    record["result"].pop("attempts")  # a hand-edited result
+    journal.write_text("\n".join([json.dumps(record), *others]) + "\n")
+    with pytest.raises(MpGymError, match=r"records do not summarize \(KeyError: 'attempts'\)"):
+        run_experiment("box-empty", **kwargs)
     journal.write_text(before)
     assert canned == [] and journal.read_text() == before  # nothing ran, nothing lost
     with pytest.raises(MpGymError, match="give --out"):

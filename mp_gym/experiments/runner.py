@@ -141,11 +141,15 @@ def _read_journal(path: Path, origin: dict) -> list[dict]:
     for number, line in enumerate(lines, 1):
         try:
             record = json.loads(line)
-            whole = isinstance(record, dict) and {"spec", "result", "wall_s", "commit"} <= set(
-                record
-            )
         except ValueError:
-            whole = False
+            record = None
+        whole = (
+            isinstance(record, dict)
+            and isinstance(record.get("spec"), dict)
+            and isinstance(record.get("result"), dict)
+            and isinstance(record.get("wall_s"), (int, float))
+            and "commit" in record
+        )
         if not whole:
             if number == len(lines):
                 break
@@ -359,7 +363,16 @@ def run_experiment(
         results[i], seconds[i] = record["result"], float(record["wall_s"])
     for result in results:
         result.pop("wall_s", None)  # not deterministic: only in "timing"
-    summary = module.summarize(results, seed_values)
+    try:
+        summary = module.summarize(results, seed_values)
+    except (KeyError, TypeError, ValueError) as exc:
+        if not reused:
+            raise
+        # the trial code wrote them, so only a hand-edited journal gets here
+        raise MpGymError(
+            f"{journal}: its records do not summarize ({type(exc).__name__}: {exc}); "
+            "remove the journal to start over"
+        ) from None
     summary["provenance"] = {**origin, "wall_s": round(wall, 2), "backend": backend}
     if reused:
         # wall_s is this run's; the reused trials ran before, maybe on other machines
