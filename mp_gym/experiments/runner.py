@@ -332,10 +332,12 @@ def run_experiment(
     origin["workers"] = workers if backend == "local" else "ray"
     log = None
     if journal is not None:
-        # the records kept (a cut-short last line dropped), then one line per finished trial
-        log = journal.open("w")
-        log.writelines(json.dumps(r, default=_plain) + "\n" for r in records)
-        log.flush()
+        # the records kept (a cut-short last line dropped), swapped in whole so that a run
+        # stopped here loses none of them; then one line per finished trial
+        kept = journal.with_name(journal.name + ".partial")
+        kept.write_text("".join(json.dumps(r, default=_plain) + "\n" for r in records))
+        os.replace(kept, journal)
+        log = journal.open("a")
 
     def finished(i: int, result: dict, wall: float) -> None:
         if log is not None:
