@@ -197,7 +197,7 @@ def test_scripted_grasp_succeeds_on_both_robots():
         assert terminated and info["is_success"] and reward > 0.9, (robot, info)
 
 
-#: Primitives of a random-action episode: BoxEmpty's 150 (2-5 min a robot on 2 GHz) add no
+#: Primitives of a random-action episode: BoxEmpty's 150 (83-312 s a robot on a 2 GHz Xeon) add no
 #: kind of action the first 40 do not have.
 RANDOM_EPISODE_STEPS = 40
 
