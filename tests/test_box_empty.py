@@ -152,6 +152,40 @@ def test_the_loss_record_tells_an_object_standing_in_the_tray_from_a_lifted_one(
     env.close()
 
 
+def test_a_loss_is_an_object_at_rest_outside_not_one_passing_over_a_rim():
+    from mp_gym.strategies.loop import LossRecord
+
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("ball", "sponge"))
+    env.reset(seed=0)
+    u = env.unwrapped
+    tray = u.world.tray
+    record = LossRecord(env)
+    release = {"primitive": 6}
+    ball = u.world.object("ball").qvel_adr
+    _rest(env, "ball", (tray.lower[0] - 0.01, tray.centre[1]))  # over the tray's rim
+    u.data.qvel[ball] = 0.3  # on its way in
+    _rest(env, "sponge", (0.45, 0.30))  # at rest on the table
+    record(release, {})
+    assert record.places() == {"ball": "table", "sponge": "table"}
+    assert [loss["object"] for loss in record.lost] == ["sponge"]
+    assert record.lost[0] == {"object": "sponge", "during": "release", "from": "box", "to": "table"}
+    _rest(env, "ball", tray.centre[:2])  # it arrived
+    record(release, {})
+    assert record.finish() == record.lost and len(record.lost) == 1
+    # one still moving on the table when the run ends is lost where it is then
+    _rest(env, "ball", (0.45, 0.0))
+    u.data.qvel[ball] = 0.3
+    record(release, {})
+    assert len(record.lost) == 1
+    assert record.finish()[-1] == {
+        "object": "ball",
+        "during": "release",
+        "from": "tray",
+        "to": "table",
+    }
+    env.close()
+
+
 def test_the_loss_record_sees_which_objects_touch_the_robot():
     from mp_gym.strategies.loop import LossRecord
 

@@ -101,6 +101,10 @@ class LossRecord:
     the moves onto the table or the floor, with the primitive during which they happened. For
     the record only: no strategy reads it.
 
+    A move onto the table or the floor is a loss once the object is at rest there (``to`` is
+    where it came to rest): one that only passes over a rim on its way into the tray or back
+    into the box is none. :meth:`finish` decides the moves still under way when the run ends.
+
     An object is in the box or the tray when its centre is over the inner space, and no higher
     than the rim plus the object's largest half-extent (a bottle standing in the tray) or else
     at rest and clear of the robot (stacked on another object). Above the rims it is lifted
@@ -121,6 +125,8 @@ class LossRecord:
         self._robot_body = model.body_weldid != 0
         self._robot_body[list(self._body_object)] = False
         self._where = self.places()
+        #: moves onto the table or the floor not yet at rest: object -> the loss they would be
+        self._moving: dict[str, dict] = {}
 
     def touching_robot(self) -> set[str]:
         """The objects in contact with one of the robot's moving links (the hand, mostly)."""
@@ -161,10 +167,26 @@ class LossRecord:
         now = self.places()
         for name, place in now.items():
             was = self._where[name]
-            if place != was and place in ("table", "floor"):
+            if place != was and place in ("table", "floor") and name not in self._moving:
                 during = PRIMITIVE_LIST[action["primitive"]].value
-                self.lost.append({"object": name, "during": during, "from": was, "to": place})
+                self._moving[name] = {"object": name, "during": during, "from": was}
+        self._decide(now, settled=False)
         self._where = now
+
+    def finish(self) -> list[dict]:
+        """Decide the moves still under way by where their objects are now (call it once the
+        world has settled); the losses of the run."""
+        self._decide(self.places(), settled=True)
+        return self.lost
+
+    def _decide(self, now: dict[str, str], *, settled: bool) -> None:
+        data = self.u.data
+        for name in list(self._moving):
+            place = now[name]
+            if place in ("table", "floor") and (settled or self.u.world.at_rest(data, name)):
+                self.lost.append({**self._moving.pop(name), "to": place})
+            elif place in ("box", "tray") or (settled and place == "lifted"):
+                del self._moving[name]  # over a rim on its way in, or held again
 
 
 def empty_box(
@@ -177,7 +199,7 @@ def empty_box(
     ``strategy_done``, ``strategy_gave_up`` (:attr:`Strategy.gave_up`), ``attempt_bound`` or
     ``primitive_bound``), ``delivered`` (at rest in the tray, counted once the world has settled:
     ``PrimitiveEnv.settle``, which took ``settle_s`` simulated seconds), ``primitives``, ``lost``
-    (objects that came onto the table or the floor, when and from where: :class:`LossRecord`)
+    (objects that came to rest on the table or the floor, when and from where: :class:`LossRecord`)
     and ``ends`` (where each object ended). The record reads the ground truth; the strategy does
     not (but for the random-blind "person").
     """
@@ -213,6 +235,7 @@ def empty_box(
             remaining, current = now, 0
     # the referee counts once the world is still: the last release may still be rolling
     settle_s = u.settle()
+    lost = record.finish()
     return {
         "attempts_by_remaining": {str(k): v for k, v in sorted(counts.items(), reverse=True)},
         "attempts": attempts,
@@ -222,7 +245,7 @@ def empty_box(
         "stopped": stopped,
         "primitives": arm.steps,
         "slides": slides,
-        "lost": record.lost,
+        "lost": lost,
         "ends": record.places(),
         "settle_s": round(settle_s, 3),
     }
