@@ -16,6 +16,7 @@ from mp_gym.strategies import (
     Arm,
     BlindExploration,
     Outcome,
+    RandomBlind,
     Vision,
     attempt,
     empty_box,
@@ -27,10 +28,12 @@ from mp_gym.strategies.footprint import (
     HAND_HALF_WIDTH,
     SLIDE_STOP,
     WALL_CLEARANCE,
+    WALL_DRAG,
     clear_of_walls,
     fingers_clear,
     open_hand_bounds,
     slide_off_walls,
+    wall_drag,
 )
 
 
@@ -57,8 +60,8 @@ def test_vision_does_not_repeat_a_failed_grasp():
 
 def test_vision_prefers_a_segment_the_open_hand_fits():
     """A long object lying along a wall, too close to it for the open fingers on its near side,
-    is left for later while another object can be grasped clear of the walls; alone, it is still
-    tried."""
+    is left for later while another object can be grasped clear of the walls; alone, it is
+    dragged off the wall (the palm cannot reach its top)."""
     box = BOX
     by_wall = slab((0.105, -0.09), (0.009, 0.06), 0.03)  # 18 mm x 12 cm, 16 mm from the wall
     centre = slab((-0.03, -0.09), (0.03, 0.02), 0.05)
@@ -73,7 +76,8 @@ def test_vision_prefers_a_segment_the_open_hand_fits():
             tip = np.array([x, y]) + sign * HAND_HALF_SPAN * np.array([np.cos(a), np.sin(a)])
             assert box.contains((*tip, 0.05), xy_only=True)
     alone = Vision(np.random.default_rng(0)).choose(by_wall, box)
-    assert alone is not None and abs(alone.position[0] - 0.105) < 0.05
+    assert alone.mode == "slide" and alone.yaw == 0.0, alone
+    assert np.isclose(alone.slide_to[0] - alone.position[0], -WALL_DRAG)  # off the +x wall
 
 
 def test_closing_on_the_empty_bottom_is_not_touching_an_object():
@@ -360,3 +364,123 @@ def test_blind_exploration_slides_a_touched_object_off_the_wall():
     assert blind._slide_plan(box, (0.0, -0.09), (0.0, -0.09), top=0.045) is None  # reached
     blind._slides[blind._here] = 2
     assert blind._slide_plan(box, contact, grasp, top=0.045) is None  # slid twice here
+
+
+def test_the_open_hand_bounds_keep_the_turned_footprint_inside_the_walls():
+    """At any roll, the open hand's footprint (a HAND_HALF_SPAN x HAND_HALF_WIDTH rectangle
+    turned by the roll) centred anywhere in the bounds stays WALL_CLEARANCE inside the walls,
+    and at a bound's edge it touches that clearance."""
+    box = BOX
+    corners = np.array(
+        [[sx * HAND_HALF_SPAN, sy * HAND_HALF_WIDTH] for sx in (-1, 1) for sy in (-1, 1)]
+    )
+    for roll in (-90.0, -60.0, -45.0, -10.0, 0.0, 30.0, 45.0, 89.0):
+        a = np.radians(roll)
+        turned = corners @ np.array([[np.cos(a), np.sin(a)], [-np.sin(a), np.cos(a)]])
+        lo, hi = open_hand_bounds(box, roll)
+        inner_lo = np.asarray(box.lower[:2]) + WALL_CLEARANCE
+        inner_hi = np.asarray(box.upper[:2]) - WALL_CLEARANCE
+        for centre in (lo, hi, (lo + hi) / 2):
+            feet = turned + centre
+            assert np.all(feet >= inner_lo - 1e-9) and np.all(feet <= inner_hi + 1e-9), roll
+        assert np.isclose((turned + lo).min(axis=0), inner_lo).all(), roll
+
+
+def test_a_wall_drag_presses_beside_the_nearest_wall_and_moves_away_from_it():
+    """The drag's hand lies across the wall nearest the point (roll 0 for the x walls, 90 for
+    the y walls), as near it as the open hand fits, and moves WALL_DRAG straight away from it."""
+    box = BOX
+    lower, upper = np.asarray(box.lower[:2]), np.asarray(box.upper[:2])
+    middle = (lower + upper) / 2
+    for point, axis, sign in (
+        ((upper[0] - 0.009, middle[1] - 0.02), 0, -1.0),
+        ((lower[0] + 0.009, middle[1]), 0, 1.0),
+        ((middle[0] + 0.03, upper[1] - 0.009), 1, -1.0),
+        ((middle[0], lower[1] + 0.009), 1, 1.0),
+    ):
+        press, target, roll = wall_drag(point, box)
+        assert roll == (0.0 if axis == 0 else 90.0)
+        lo, hi = open_hand_bounds(box, roll)
+        assert np.all(np.asarray(press) >= lo - 1e-9) and np.all(np.asarray(press) <= hi + 1e-9)
+        edge = hi if sign < 0 else lo
+        assert np.isclose(press[axis], edge[axis])  # as near the wall as the hand fits
+        assert np.isclose(press[1 - axis], np.clip(point[1 - axis], lo[1 - axis], hi[1 - axis]))
+        move = np.subtract(target, press)
+        assert np.isclose(move[axis], sign * WALL_DRAG) and move[1 - axis] == 0.0
+
+
+def test_vision_drags_a_marker_off_the_wall_it_cannot_grasp_beside():
+    """A marker against a wall has no grasp the open hand fits beside and no top the palm
+    reaches: vision drags it off the wall (a slide from where the hand fits, away from it)."""
+    box = BOX
+    floor = slab((0.0, -0.09), (0.13, 0.10), 0.01)
+    marker = slab((0.0, -0.176), (0.065, 0.009), 0.028)
+    (segment,) = box_segments(marker, box)
+    assert slide_off_walls(segment, box) is None
+    approach = Vision(np.random.default_rng(0)).choose(np.vstack([floor, marker]), box)
+    assert approach.mode == "slide" and approach.yaw == 90.0, approach
+    assert np.isclose(approach.slide_to[1] - approach.position[1], WALL_DRAG)  # off the -y wall
+
+
+class _StirArm:
+    """The Arm calls the random blind strategy makes: a box with an object in it, always."""
+
+    def __init__(self) -> None:
+        self.u = SimpleNamespace(world=SimpleNamespace(box=BOX), in_box=lambda: ["marker"])
+
+
+def test_random_blind_grasps_where_the_hand_fits_and_stirs_the_walls_when_nothing_lifts():
+    """Its grasps are drawn where the open hand fits inside the walls at the drawn roll; after
+    ``stir_after`` attempts in a row that lifted nothing every other approach drags a random
+    wall, until a lift ends the stirring."""
+    strategy = RandomBlind(np.random.default_rng(0), stir_after=3)
+    arm = _StirArm()
+    kinds, walls = [], set()
+    for k in range(60):
+        approach = strategy.next_approach(arm)
+        if approach.mode == "slide":
+            kinds.append("drag")
+            axis = 0 if approach.yaw == 0.0 else 1  # the hand across the wall it drags from
+            move = np.subtract(approach.slide_to, approach.position[:2])
+            assert np.isclose(abs(move[axis]), WALL_DRAG) and move[1 - axis] == 0.0, approach
+            walls.add((axis, float(np.sign(move[axis]))))
+        else:
+            kinds.append("grasp")
+            lo, hi = open_hand_bounds(BOX, approach.yaw)
+            assert np.all(np.asarray(approach.position[:2]) >= lo - 1e-9), approach
+            assert np.all(np.asarray(approach.position[:2]) <= hi + 1e-9), approach
+        strategy.feedback(approach, Outcome(touched=False, lifted=k == 30))
+    assert kinds[:3] == ["grasp"] * 3 and kinds[3:7] == ["drag", "grasp", "drag", "grasp"]
+    assert "drag" not in kinds[31:34] and kinds[34] == "drag"  # the lift at 30 ended it
+    assert len(walls) == 4  # each of the four walls
+
+
+def test_drags_move_a_marker_lying_against_each_wall_off_it():
+    """An 18 mm marker lying along a wall, where no top grasp reaches it, is moved off that
+    wall by three drags (measured: 4 to 7 cm; asserted: 2 cm, beyond which the open pads
+    reach it)."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("marker",))
+    along_y, along_x = (0.7017, -0.0865, 0.0865, -0.7019), (1.0, 0.0, 0.0, 0.0)
+    for pos, quat, axis in (
+        ((0.1184, -0.10, 0.019), along_y, 0),
+        ((-0.1184, -0.08, 0.019), along_y, 0),
+        ((0.02, 0.001, 0.019), along_x, 1),
+        ((-0.03, -0.181, 0.019), along_x, 1),
+    ):
+        env.reset(seed=0)
+        u = env.unwrapped
+        box = u.world.box
+        u.world.set_object_pose(u.data, "marker", pos, quat)
+        mujoco.mj_forward(u.model, u.data)
+        u.settle()
+        start = u.world.object_pose(u.data, "marker")[0]
+        arm = Arm(env)
+        for _ in range(3):
+            press, target, roll = wall_drag(start[:2], box)
+            top = box.lower[2] + 0.02
+            outcome = slide(arm, Approach((*press, top), roll, mode="slide", slide_to=target))
+            assert outcome.touched
+        end = u.world.object_pose(u.data, "marker")[0]
+        assert abs(end[axis] - start[axis]) > 0.02, (pos, start, end)
+        assert box.contains(end, xy_only=True) and end[2] < box.lower[2] + 0.02  # still lying
+    env.close()

@@ -1,7 +1,8 @@
 """The blind strategies of the box-emptying task (Sec. 5.2, Fig. 16(a)): they sense no cloud.
 
-- :class:`RandomBlind`: top grasps uniformly at random inside the known box. It senses nothing,
-  so it cannot tell when the box is empty: as in the paper, "a person" decides the end; here that
+- :class:`RandomBlind`: top grasps uniformly at random inside the known box, where the open
+  hand fits, and drags off random walls when grasps stop lifting. It senses nothing, so it
+  cannot tell when the box is empty: as in the paper, "a person" decides the end; here that
   person is the simulator's ground truth (no object in the box), the only ground truth any
   strategy reads.
 - :class:`BlindExploration`: a raster over the known box of moves down until contact (the place
@@ -27,29 +28,56 @@ from mp_gym.strategies.footprint import (
     SLIDE_MARGIN,
     SLIDE_MAX_HEIGHT,
     SLIDE_STOP,
+    WALL_DRAG_TOP,
     hook_press,
     open_hand_bounds,
+    wall_drag,
 )
 
 
 class RandomBlind(Strategy):
-    """Uniform top grasps inside the known box (position and roll); a person ends the run."""
+    """Uniform top grasps inside the known box (roll, then position); a person ends the run.
+
+    The position is drawn where the open hand, at the drawn roll, fits inside the walls
+    (:func:`~mp_gym.strategies.footprint.open_hand_bounds`): a top grasp whose fingers land on
+    a rim closes on nothing (about half of the draws over the whole box did).
+
+    No top grasp reaches a low object lying against a wall (the pads cannot get between it and
+    the wall). So after ``stir_after`` attempts in a row that lifted nothing, every other
+    approach drags a random point of a random wall (:func:`~mp_gym.strategies.footprint.
+    wall_drag`) until something is lifted again: the blind robot stirs the box's edges."""
 
     name = "random_blind"
 
-    def __init__(self, rng, *, margin: float = 0.02) -> None:
+    def __init__(self, rng, *, stir_after: int = 8) -> None:
         super().__init__(rng)
-        self.margin = margin
+        self.stir_after = stir_after
+        self._fruitless = 0
+        self._dragged = False  # the last approach was a drag
 
     def next_approach(self, arm: Arm) -> Approach | None:
         if not arm.u.in_box():  # "the person": the only ground truth a strategy reads
             return None
         box = arm.u.world.box
-        lo = np.asarray(box.lower[:2]) + self.margin
-        hi = np.asarray(box.upper[:2]) - self.margin
-        x, y = self.rng.uniform(lo, hi)
+        stirring = self.stir_after > 0 and self._fruitless >= self.stir_after
+        if stirring and not self._dragged:
+            self._dragged = True
+            lower, upper = np.asarray(box.lower[:2]), np.asarray(box.upper[:2])
+            point = self.rng.uniform(lower, upper)
+            wall = int(self.rng.integers(4))  # onto a random wall: x low, x high, y low, y high
+            point[wall // 2] = (lower, upper)[wall % 2][wall // 2]
+            press, target, roll = wall_drag(point, box)
+            top = box.lower[2] + WALL_DRAG_TOP
+            return Approach((*press, top), roll, mode="slide", source="wall_drag", slide_to=target)
+        self._dragged = False
         yaw = float(self.rng.uniform(-90.0, 90.0))
+        lo, hi = open_hand_bounds(box, yaw)
+        x, y = self.rng.uniform(lo, np.maximum(lo, hi))
         return Approach((float(x), float(y), TRANSIT_Z), yaw, mode="descend", source="random")
+
+    def feedback(self, approach: Approach, outcome: Outcome) -> None:
+        if approach.mode != "slide":
+            self._fruitless = 0 if outcome.lifted else self._fruitless + 1
 
 
 class BlindExploration(Strategy):
@@ -175,16 +203,20 @@ class BlindExploration(Strategy):
         """An object touched so near a wall that the grasp, kept inside the walls, lands 2 cm
         or more off the contact: slide it off the wall by as much (the hook pressing it at the
         contact, as near as the hand's footprint keeps off the rims), twice at most per raster
-        spot, if it is low. None: grasp it where it is."""
+        spot, if it is low; dragged off the wall (:func:`~mp_gym.strategies.footprint.
+        wall_drag`) where the hook cannot press it there. None: grasp it where it is."""
         move = np.subtract(grasp, contact)
         distance = float(np.hypot(*move))
         low = top - box.lower[2] <= SLIDE_MAX_HEIGHT
         if not self.slide_walls or distance < 0.02 or not low:
             return None
-        if self._slides.get(self._here, 0) >= 2:
-            return None
+        slides = self._slides.get(self._here, 0)
         roll, press = hook_press(contact, move, box)
-        if float(np.hypot(*(press - contact))) > 0.015:  # the press would miss the object
+        if float(np.hypot(*(press - contact))) > 0.015:
+            # the palm cannot reach its top: drag it off the wall with the folded fingers, a
+            # few cm a drag, four times at most per raster spot
+            return wall_drag(contact, box) if slides < 4 else None
+        if slides >= 2:
             return None
         target = press + move * (1.0 + (SLIDE_MARGIN + SLIDE_STOP) / distance)
         return (float(press[0]), float(press[1])), (float(target[0]), float(target[1])), roll

@@ -40,6 +40,12 @@ SLIDE_MARGIN = 0.005
 #: The slide primitive stops within 1 cm of its target (mp_gym.controllers.motion.Slide): its
 #: target lies this much (m) beyond where the press point must get to.
 SLIDE_STOP = 0.01
+#: How far (m) a drag off a wall moves the hook (:func:`wall_drag`): a marker lying against a
+#: wall follows by 0.5 to 2.5 cm a drag (measured on the model), so it takes a few.
+WALL_DRAG = 0.06
+#: The height (m) above the box floor from which a drag's hook goes down to contact (the slide
+#: primitive's descent): below the rims, above a low object's top.
+WALL_DRAG_TOP = 0.02
 #: Segments whose top is at most this high (m) above the box floor are slid off a wall (the
 #: hook presses their top); a taller one would tip over, and is grasped where it stands.
 SLIDE_MAX_HEIGHT = 0.07
@@ -48,10 +54,12 @@ SLIDE_MAX_HEIGHT = 0.07
 def open_hand_bounds(box, roll: float) -> tuple[np.ndarray, np.ndarray]:
     """Where the tool centre point may be with roll ``roll`` so that the open hand's footprint
     (HAND_HALF_SPAN along its x, HAND_HALF_WIDTH across) stays WALL_CLEARANCE inside the known
-    walls and the fingertips land on the bottom, not on a wall."""
-    along_x = abs(wrap_roll_deg(roll)) < 45
+    walls and the fingertips land on the bottom, not on a wall (the footprint turned by the
+    roll: its axis-aligned half extents)."""
+    a = np.radians(wrap_roll_deg(roll))
+    c, s = abs(np.cos(a)), abs(np.sin(a))
     half = np.array(
-        [HAND_HALF_SPAN, HAND_HALF_WIDTH] if along_x else [HAND_HALF_WIDTH, HAND_HALF_SPAN]
+        [c * HAND_HALF_SPAN + s * HAND_HALF_WIDTH, s * HAND_HALF_SPAN + c * HAND_HALF_WIDTH]
     )
     return (
         np.asarray(box.lower[:2]) + half + WALL_CLEARANCE,
@@ -139,4 +147,24 @@ def slide_off_walls(
     if np.any(np.abs(press - c) > half - 0.005):
         return None
     target = press + move * (1.0 + SLIDE_STOP / float(np.hypot(*move)))
+    return (float(press[0]), float(press[1])), (float(target[0]), float(target[1])), roll
+
+
+def wall_drag(point, box) -> tuple[tuple[float, float], tuple[float, float], float]:
+    """How to drag a low object lying against a wall (one no top grasp fits beside, and whose
+    top the palm cannot reach: an 18 mm marker) away from it: the hook, its opposition axis
+    across the wall nearest ``point``, pressed down as near that wall as the open hand's
+    footprint keeps off the rim, then moved :data:`WALL_DRAG` away from the wall: the folded
+    fingers on the wall's side press the object's top and drag it along. Returns the press
+    point, where it goes and the roll, as :func:`slide_off_walls` does."""
+    p = np.asarray(point, dtype=float)[:2]
+    lower, upper = np.asarray(box.lower[:2]), np.asarray(box.upper[:2])
+    gaps = (p[0] - lower[0], upper[0] - p[0], p[1] - lower[1], upper[1] - p[1])
+    wall = int(np.argmin(gaps))
+    axis, inward = wall // 2, (1.0 if wall % 2 == 0 else -1.0)
+    roll = 0.0 if axis == 0 else 90.0
+    lo, hi = open_hand_bounds(box, roll)
+    press = np.clip(p, lo, np.maximum(lo, hi))
+    target = press.copy()
+    target[axis] += inward * WALL_DRAG
     return (float(press[0]), float(press[1])), (float(target[0]), float(target[1])), roll

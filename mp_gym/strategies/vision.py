@@ -32,6 +32,7 @@ from mp_gym.strategies.footprint import (
     clear_of_walls,
     fingers_clear,
     slide_off_walls,
+    wall_drag,
 )
 
 
@@ -119,9 +120,13 @@ class Vision(Strategy):
         if not fits and self.slide_walls:
             # no segment the open hand fits beside: slide a low one off the walls it lies
             # against (the hook on its top), then look again; twice at most at one place
-            move = slide_off_walls(chosen, box)
+            move, limit = slide_off_walls(chosen, box), 2
             low = chosen.top - box.lower[2] <= SLIDE_MAX_HEIGHT
-            if move is not None and low and self._near(self._slid, centre) < 2:
+            if move is None:
+                # too near a wall for the palm to press its top: drag it off with the folded
+                # fingers, a few cm a drag
+                move, limit = wall_drag(chosen.centroid[:2], box), 4
+            if move is not None and low and self._near(self._slid, centre) < limit:
                 (px, py), target, roll = move
                 self._slid.append(centre)
                 return Approach(
