@@ -431,9 +431,9 @@ class _StirArm:
 
 def test_random_blind_grasps_where_the_hand_fits_and_stirs_the_walls_when_nothing_lifts():
     """Its grasps are drawn where the open hand fits inside the walls at the drawn roll; after
-    ``stir_after`` attempts in a row that lifted nothing every other approach drags a random
-    wall, until a lift ends the stirring."""
-    strategy = RandomBlind(np.random.default_rng(0), stir_after=3)
+    ``stir_after`` attempts in a row that lifted nothing each grasp follows ``drags`` drags at a
+    random wall, until a lift ends the stirring."""
+    strategy = RandomBlind(np.random.default_rng(0), stir_after=3, drags=2)
     arm = _StirArm()
     kinds, walls = [], set()
     for k in range(60):
@@ -449,9 +449,11 @@ def test_random_blind_grasps_where_the_hand_fits_and_stirs_the_walls_when_nothin
             lo, hi = open_hand_bounds(BOX, approach.yaw)
             assert np.all(np.asarray(approach.position[:2]) >= lo - 1e-9), approach
             assert np.all(np.asarray(approach.position[:2]) <= hi + 1e-9), approach
-        strategy.feedback(approach, Outcome(touched=False, lifted=k == 30))
-    assert kinds[:3] == ["grasp"] * 3 and kinds[3:7] == ["drag", "grasp", "drag", "grasp"]
-    assert "drag" not in kinds[31:34] and kinds[34] == "drag"  # the lift at 30 ended it
+        strategy.feedback(approach, Outcome(touched=False, lifted=k == 29))
+    assert kinds[:3] == ["grasp"] * 3
+    assert kinds[3:9] == ["drag", "drag", "grasp"] * 2
+    assert kinds[29] == "grasp" and kinds[30:33] == ["grasp"] * 3 and kinds[33] == "drag"  # lift
+
     assert len(walls) == 4  # each of the four walls
 
 

@@ -43,33 +43,39 @@ class RandomBlind(Strategy):
     a rim closes on nothing (about half of the draws over the whole box did).
 
     No top grasp reaches a low object lying against a wall (the pads cannot get between it and
-    the wall). So after ``stir_after`` attempts in a row that lifted nothing, every other
-    approach drags a random point of a random wall (:func:`~mp_gym.strategies.footprint.
-    wall_drag`) until something is lifted again: the blind robot stirs the box's edges."""
+    the wall). So after ``stir_after`` attempts in a row that lifted nothing, each grasp follows
+    ``drags`` drags at one random point of a random wall (:func:`~mp_gym.strategies.footprint.
+    wall_drag`; one drag moves a marker 0.5 to 2.5 cm, a grasp beside it may push it back),
+    until something is lifted again: the blind robot stirs the box's edges."""
 
     name = "random_blind"
 
-    def __init__(self, rng, *, stir_after: int = 8) -> None:
+    def __init__(self, rng, *, stir_after: int = 8, drags: int = 3) -> None:
         super().__init__(rng)
         self.stir_after = stir_after
+        self.drags = drags
         self._fruitless = 0
-        self._dragged = False  # the last approach was a drag
+        self._stir: list[Approach] = []  # the drags still to come before the next grasp
+        self._grasped = True  # the last approach was a grasp
 
     def next_approach(self, arm: Arm) -> Approach | None:
         if not arm.u.in_box():  # "the person": the only ground truth a strategy reads
             return None
         box = arm.u.world.box
         stirring = self.stir_after > 0 and self._fruitless >= self.stir_after
-        if stirring and not self._dragged:
-            self._dragged = True
+        if stirring and self._grasped and not self._stir:
             lower, upper = np.asarray(box.lower[:2]), np.asarray(box.upper[:2])
             point = self.rng.uniform(lower, upper)
             wall = int(self.rng.integers(4))  # onto a random wall: x low, x high, y low, y high
             point[wall // 2] = (lower, upper)[wall % 2][wall // 2]
             press, target, roll = wall_drag(point, box)
             top = box.lower[2] + WALL_DRAG_TOP
-            return Approach((*press, top), roll, mode="slide", source="wall_drag", slide_to=target)
-        self._dragged = False
+            drag = Approach((*press, top), roll, mode="slide", source="wall_drag", slide_to=target)
+            self._stir = [drag] * self.drags
+        if self._stir:
+            self._grasped = False
+            return self._stir.pop()
+        self._grasped = True
         yaw = float(self.rng.uniform(-90.0, 90.0))
         lo, hi = open_hand_bounds(box, yaw)
         x, y = self.rng.uniform(lo, np.maximum(lo, hi))
