@@ -53,7 +53,9 @@ class Vision(Strategy):
     low one (top at most SLIDE_MAX_HEIGHT above the floor) is slid off the walls instead
     (:func:`~mp_gym.strategies.footprint.slide_off_walls`, twice at most at one place; the
     slide counts as an attempt): a speaker lying flat 1 cm from a wall has no grasp a finger
-    fits beside.
+    fits beside. One whose top the palm cannot reach there (an 18 mm marker along a wall) is
+    dragged off the wall instead (:func:`~mp_gym.strategies.footprint.wall_drag`, four times
+    at most at one place).
     """
 
     name = "vision"
