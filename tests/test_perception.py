@@ -100,3 +100,21 @@ def test_the_height_map_keeps_each_cells_highest_point_inside_the_box():
     assert heights.at((0.002, -0.098)) == 0.05
     assert heights.at((0.05, -0.05)) is None  # the camera saw nothing there
     assert len(heights.top) == 1
+
+
+def test_an_object_leaning_on_a_wall_is_a_segment_though_it_rises_steeply():
+    """A marker leaning on a wall rises 15 mm per 1 cm cell, more than the step that joins
+    cells of one surface: it still comes out as one segment, along its length (a flat slab's
+    segment is unchanged beside it)."""
+    ys = np.arange(-0.07, -0.005, 0.004)
+    xs = np.arange(-0.095, -0.085 + 1e-9, 0.004)
+    leaning = np.array([(x, y, 0.02 + 1.5 * (y + 0.07)) for x in xs for y in ys])
+    flat = slab((0.05, -0.12), (0.03, 0.02), 0.05)
+    segments = box_segments(np.vstack([leaning, flat]), BOX)
+    assert len(segments) == 2, segments
+    lean = min(segments, key=lambda s: s.centroid[0])
+    assert abs(lean.centroid[0] + 0.09) < 0.01 and lean.length > 0.05 and lean.width < 0.03
+    assert abs(abs(lean.yaw) - 0.0) < 15.0  # the fingers close across it, along world x
+    (alone,) = box_segments(flat, BOX)
+    beside = max(segments, key=lambda s: s.centroid[0])
+    assert np.allclose(alone.centroid, beside.centroid) and alone.count == beside.count

@@ -53,6 +53,9 @@ def box_segments(
     the lower one's peak rises less than ``saddle`` above the meeting cell (depth noise on one
     flat top), so a lying glass against a sponge, whose sides slope smoothly into each other, is
     two segments. ``saddle=None``: no valley splits (region growing on ``max_step`` only).
+    Regions too small to keep (under ``min_points``) are joined 8-connected whatever their
+    steps, and kept if large enough then: a surface steeper than ``max_step`` per cell (an
+    object leaning on a wall) is one segment, not nothing.
     """
     lo = np.array(
         [box.lower[0] + wall_margin, box.lower[1] + wall_margin, box.lower[2] + floor_margin]
@@ -95,24 +98,50 @@ def box_segments(
     regions: dict[int, list[tuple[int, int]]] = {}
     for c, r in label.items():
         regions.setdefault(find(r), []).append(c)
-    found = []
+    found, left = [], []
     for members in sorted(regions.values(), key=lambda m: -max(top[c] for c in m)):
         index = [k for c in members for k in cells[c]]
         if len(index) < min_points:
+            left += members
             continue
-        group = pts[index]
-        xy = group[:, :2] - group[:, :2].mean(axis=0)
-        # principal axes of the footprint: the fingers close across the narrow one
-        _, vecs = np.linalg.eigh(xy.T @ xy)
-        minor = vecs[:, 0]
-        yaw = wrap_roll_deg(np.degrees(np.arctan2(minor[1], minor[0])))
-        along, across = xy @ minor, xy @ vecs[:, 1]
-        width = float(along.max() - along.min()) + cell / 2
-        length = float(across.max() - across.min()) + cell / 2
-        found.append(
-            Segment(group.mean(axis=0), float(group[:, 2].max()), yaw, width, len(index), length)
-        )
+        found.append(_segment(pts[index], cell))
+    # a steep surface (an object leaning on a wall) rises more than max_step from cell to cell
+    # and falls apart into regions too small to keep: what is left, 8-connected whatever its
+    # steps, is an object still
+    for members in _components(left):
+        index = [k for c in members for k in cells[c]]
+        if len(index) >= min_points:
+            found.append(_segment(pts[index], cell))
     return found
+
+
+def _components(cells: list[tuple[int, int]]) -> list[list[tuple[int, int]]]:
+    """The 8-connected groups of grid cells."""
+    todo, groups = set(cells), []
+    while todo:
+        stack, group = [todo.pop()], []
+        while stack:
+            c = stack.pop()
+            group.append(c)
+            for n in ((c[0] + dx, c[1] + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)):
+                if n in todo:
+                    todo.remove(n)
+                    stack.append(n)
+        groups.append(group)
+    return groups
+
+
+def _segment(group: np.ndarray, cell: float) -> Segment:
+    """A segment of the points ``group``: its footprint's principal axes (the fingers close
+    across the narrow one)."""
+    xy = group[:, :2] - group[:, :2].mean(axis=0)
+    _, vecs = np.linalg.eigh(xy.T @ xy)
+    minor = vecs[:, 0]
+    yaw = wrap_roll_deg(np.degrees(np.arctan2(minor[1], minor[0])))
+    along, across = xy @ minor, xy @ vecs[:, 1]
+    width = float(along.max() - along.min()) + cell / 2
+    length = float(across.max() - across.min()) + cell / 2
+    return Segment(group.mean(axis=0), float(group[:, 2].max()), yaw, width, len(group), length)
 
 
 class HeightMap:
