@@ -77,19 +77,26 @@ def expected_cost(spec: dict) -> float:
     return _COST.get(spec["strategy"], 1.0) * spec["objects"]
 
 
-def run_trial(spec: dict) -> dict:
+def trial_setup(spec: dict):
+    """The env (reset) and the strategy of one trial, and the objects' kinds in the box."""
     import gymnasium as gym
 
     import mp_gym  # noqa: F401  (registers the environments)
     from mp_gym.envs.tasks import HOUSEHOLD
     from mp_gym.strategies import STRATEGIES as CLASSES
-    from mp_gym.strategies import empty_box
 
     rng = np.random.default_rng(spec["object_seed"])
     objects = tuple(rng.choice(HOUSEHOLD, size=spec["objects"], replace=False).tolist())
     env = gym.make("BoxEmpty-Tombatossals-v0", objects=objects, max_episode_steps=10**7)
     env.reset(seed=spec["seed"])
     strategy = CLASSES[spec["strategy"]](np.random.default_rng(spec["strategy_seed"]))
+    return env, strategy, objects
+
+
+def run_trial(spec: dict) -> dict:
+    from mp_gym.strategies import empty_box
+
+    env, strategy, objects = trial_setup(spec)
     result = empty_box(env, strategy, max_attempts=MAX_ATTEMPTS, max_primitives=MAX_PRIMITIVES)
     env.close()
     return {**spec, "object_kinds": list(objects), **result}
