@@ -430,9 +430,9 @@ class _StirArm:
 
 
 def test_random_blind_grasps_where_the_hand_fits_and_stirs_the_walls_when_nothing_lifts():
-    """Its grasps are drawn where the open hand fits inside the walls at the drawn roll; after
-    ``stir_after`` attempts in a row that lifted nothing each grasp follows ``drags`` drags at a
-    random wall, until a lift ends the stirring."""
+    """Its grasps are drawn where the open hand fits inside the walls at the drawn roll; each
+    time ``stir_after`` more grasps in a row have lifted nothing, ``drags`` drags at a random
+    wall follow; a lift starts the count again."""
     strategy = RandomBlind(np.random.default_rng(0), stir_after=3, drags=2)
     arm = _StirArm()
     kinds, walls = [], set()
@@ -449,10 +449,11 @@ def test_random_blind_grasps_where_the_hand_fits_and_stirs_the_walls_when_nothin
             lo, hi = open_hand_bounds(BOX, approach.yaw)
             assert np.all(np.asarray(approach.position[:2]) >= lo - 1e-9), approach
             assert np.all(np.asarray(approach.position[:2]) <= hi + 1e-9), approach
-        strategy.feedback(approach, Outcome(touched=False, lifted=k == 29))
-    assert kinds[:3] == ["grasp"] * 3
-    assert kinds[3:9] == ["drag", "drag", "grasp"] * 2
-    assert kinds[29] == "grasp" and kinds[30:33] == ["grasp"] * 3 and kinds[33] == "drag"  # lift
+        strategy.feedback(approach, Outcome(touched=False, lifted=k == 27))
+    burst = ["grasp"] * 3 + ["drag"] * 2
+    assert kinds[:25] == burst * 5
+    assert kinds[25:28] == ["grasp"] * 3  # the 28th lifts, two grasps into a count
+    assert kinds[28:33] == burst  # the count starts again
 
     assert len(walls) == 4  # each of the four walls
 

@@ -1,10 +1,10 @@
 """The blind strategies of the box-emptying task (Sec. 5.2, Fig. 16(a)): they sense no cloud.
 
 - :class:`RandomBlind`: top grasps uniformly at random inside the known box, where the open
-  hand fits, and drags off random walls when grasps stop lifting. It senses nothing, so it
-  cannot tell when the box is empty: as in the paper, "a person" decides the end; here that
-  person is the simulator's ground truth (no object in the box), the only ground truth any
-  strategy reads.
+  hand fits, and drags off a random wall after every few grasps that lifted nothing. It senses
+  nothing, so it cannot tell when the box is empty: as in the paper, "a person" decides the
+  end; here that person is the simulator's ground truth (no object in the box), the only
+  ground truth any strategy reads.
 - :class:`BlindExploration`: a raster over the known box of moves down until contact (the place
   primitive: F/T contact). Proprioception tells the box bottom from an object, since the box
   pose is known: a contact above the bottom is an object, and the approach is generated over the
@@ -43,10 +43,11 @@ class RandomBlind(Strategy):
     a rim closes on nothing (about half of the draws over the whole box did).
 
     No top grasp reaches a low object lying against a wall (the pads cannot get between it and
-    the wall). So after ``stir_after`` attempts in a row that lifted nothing, each grasp follows
-    ``drags`` drags at one random point of a random wall (:func:`~mp_gym.strategies.footprint.
-    wall_drag`; one drag moves a marker 0.5 to 2.5 cm, a grasp beside it may push it back),
-    until something is lifted again: the blind robot stirs the box's edges."""
+    the wall). So each time ``stir_after`` more grasps in a row have lifted nothing, ``drags``
+    drags at one random point of a random wall follow (:func:`~mp_gym.strategies.footprint.
+    wall_drag`; one drag moves a marker 0.5 to 2.5 cm): the blind robot stirs the box's edges
+    now and then, and keeps grasping in between, as the object left may lie anywhere (a drag
+    before every grasp spent 76 of 102 attempts on drags with a speaker in the middle)."""
 
     name = "random_blind"
 
@@ -54,16 +55,16 @@ class RandomBlind(Strategy):
         super().__init__(rng)
         self.stir_after = stir_after
         self.drags = drags
-        self._fruitless = 0
+        self._fruitless = 0  # grasps in a row that lifted nothing
+        self._stir_due = False
         self._stir: list[Approach] = []  # the drags still to come before the next grasp
-        self._grasped = True  # the last approach was a grasp
 
     def next_approach(self, arm: Arm) -> Approach | None:
         if not arm.u.in_box():  # "the person": the only ground truth a strategy reads
             return None
         box = arm.u.world.box
-        stirring = self.stir_after > 0 and self._fruitless >= self.stir_after
-        if stirring and self._grasped and not self._stir:
+        if self._stir_due:
+            self._stir_due = False
             lower, upper = np.asarray(box.lower[:2]), np.asarray(box.upper[:2])
             point = self.rng.uniform(lower, upper)
             wall = int(self.rng.integers(4))  # onto a random wall: x low, x high, y low, y high
@@ -73,17 +74,18 @@ class RandomBlind(Strategy):
             drag = Approach((*press, top), roll, mode="slide", source="wall_drag", slide_to=target)
             self._stir = [drag] * self.drags
         if self._stir:
-            self._grasped = False
             return self._stir.pop()
-        self._grasped = True
         yaw = float(self.rng.uniform(-90.0, 90.0))
         lo, hi = open_hand_bounds(box, yaw)
         x, y = self.rng.uniform(lo, np.maximum(lo, hi))
         return Approach((float(x), float(y), TRANSIT_Z), yaw, mode="descend", source="random")
 
     def feedback(self, approach: Approach, outcome: Outcome) -> None:
-        if approach.mode != "slide":
-            self._fruitless = 0 if outcome.lifted else self._fruitless + 1
+        if approach.mode == "slide":
+            return
+        self._fruitless = 0 if outcome.lifted else self._fruitless + 1
+        if self.stir_after > 0 and self._fruitless and self._fruitless % self.stir_after == 0:
+            self._stir_due = True
 
 
 class BlindExploration(Strategy):
