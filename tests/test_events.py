@@ -109,6 +109,31 @@ def test_a_grip_made_to_slip_in_a_transport_ends_it_with_grasp_lost(robot):
     assert all(r == ("fail_end", "grasp_lost") for r in results), results
 
 
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_a_release_lets_go_without_a_grasp_lost_and_retreats(robot):
+    # Fig. 14's pick and place, its release failing on grasp_lost as every other state that
+    # holds does: letting go is what a release is for, so it succeeds, after its retreat (the
+    # contacts outlast the opening for a few ticks; they once re-armed the detector, and the
+    # release ended within 0.1 s on grasp_lost, the hand still around the object)
+    text = (asm_dir() / "pick_and_place.xml").read_text()
+    last = '<transition origin="let_go" destination="success_end"><success/></transition>'
+    assert last in text
+    text = text.replace(
+        last, last + '<transition origin="let_go" destination="fail_end"><grasp_lost/></transition>'
+    )
+    heights = []
+
+    def on_tick(context, state):
+        if state.name == "let_go":
+            heights.append(float(context.plant.robot.arm.tcp_pose()[0][2]))
+
+    trace = run_asm(text, robot, seed=0, on_tick=on_tick)
+    let_go = [s for s in trace.steps if s.state == "let_go"]
+    assert let_go, trace.steps  # the can was carried and put down
+    assert trace.outcome == "success" and let_go[-1].event == "success", trace.steps
+    assert heights[-1] - heights[0] > 0.10, (heights[0], heights[-1])  # retreat="0.12"
+
+
 def test_a_run_time_parameter_without_default_runs_when_bound(tmp_path):
     xml = """<statemachine name="reach">
       <parameters><parameter name="pick" type="position"/></parameters>

@@ -87,7 +87,9 @@ class GraspDetector:
                 and hand.aperture() > self.min_aperture
             )
             self._misses = 0 if self._stable else self._misses + 1
-            if self._stable:
+            # the contacts outlast an opening for a few ticks: held again only once it is done
+            # (else a release's first ticks re-armed the loss that its opening then fired)
+            if self._stable and not hand.opening():
                 self._held_since = hand.openings
         return self._stable
 

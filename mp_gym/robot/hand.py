@@ -474,6 +474,10 @@ class Hand:
 
     # -- readings ---------------------------------------------------------------------------------
 
+    def opening(self) -> bool:
+        """Whether the fingers are on their way to an open or preshape goal (not closing)."""
+        return self._ramping and not self._closing
+
     def is_settled(self) -> bool:
         """Whether the fingers have stopped moving: closed on an object, at a limit or at target.
 
