@@ -140,3 +140,34 @@ def test_pca_roll_turns_the_opposition_across_the_narrow_side():
         yaw = np.radians(grasp_roll_deg(minor))
         hand_x = np.array([np.cos(yaw), -np.sin(yaw)])  # hand_rotation's x for a top grasp
         assert abs(np.dot(hand_x, long_axis)) < 0.1  # the opposition axis crosses the long side
+
+
+def test_a_fingertip_on_a_side_is_not_re_centred_on_only_one_on_a_top():
+    # a one-sided fingertip contact, pressed on past the probe: re-centred on only when the
+    # wrist feels it push back along the approach (a top bears the press). A fingertip against a
+    # side (a standing bottle's base: 41.5 N on the thumb's tip, 1.7 N at the wrist, measured in
+    # a box-emptying run) is not: the re-centre towards it pressed the bottle over a wall. The
+    # sensor readings are set; the decision is the controller's.
+    from mp_gym.controllers.robust_grasp import RobustGrasp
+
+    env = gym.make("GraspRobustness-Tombatossals-v0", object="can")
+    try:
+        env.reset(seed=0)
+        u = env.unwrapped
+        phases = {}
+        for case, wrist_z in (("top", -30.0), ("side", -1.7)):
+            grasp = RobustGrasp(u.robot, detector=u.factory.detector)
+            grasp.start()
+            grasp._begin_descent()
+            grasp._probe = grasp.probe_ticks  # pressed on for the probe's time already
+            pads = {name: (0.0, 0.0) for side in grasp.detector.sides for name in side}
+            pads["thumb"] = (0.0, 41.5)
+            grasp.detector.pads = lambda pads=pads: pads
+            grasp.force.read = lambda z=wrist_z: np.array([0.0, 0.0, z, 0.0, 0.0, 0.0])
+            grasp._centroid = lambda fingers: u.robot.arm.tcp_pose()[0] + [0.02, 0.0, -0.08]
+            grasp._alignment()
+            phases[case] = grasp.phase_log[-2:]
+    finally:
+        env.close()
+    assert phases["top"] == ["alignment", "recentre"], phases
+    assert phases["side"] == ["missed", "regrasp"], phases  # the next search offset instead

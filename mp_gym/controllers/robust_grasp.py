@@ -31,8 +31,10 @@ class RobustGrasp(GraspBase):
         reading, or ``stand_force`` N): the pad's edge stands on the object's top (a pad rubbing
         an object's side meets it across the approach); re-centre as below. Otherwise a grasping
         pad: the object is between the fingers; close. The fingertips of one side only, still
-        alone after pressing on for
-        ``probe_time``: a fingertip stands on the object's top; *re-centre*: back off and move
+        alone after pressing on for ``probe_time``, the wrist feeling the press push back along
+        the approach as for a grasping pad: a fingertip stands on the object's top (without
+        that push it rubs a side, a standing bottle's or a wall's: the missed retry, as a
+        re-centre towards it would press into that side); *re-centre*: back off and move
         the tool centre point ``recentre_gain`` of the way to that contact's tactile centroid
         (the object's centre lies within its radius of the contact, on either side: halving the
         distance converges where a full step would land the opposite finger on it), then go on;
@@ -381,9 +383,18 @@ class RobustGrasp(GraspBase):
                 self._hand_twist(0.0, 0.0, self.PROBE_SPEED_RATIO * self.approach_speed)
                 return
             side = self.detector.sides[tips.index(True)]
-            if self.recentres < self.max_recentres and self._recentre(side):
+            # a fingertip on an object's top bears the press: the wrist feels it push back
+            # along the approach; one on a side (a tall object's, a wall's) does not, and a
+            # re-centre towards it would press into that side (a bottle tipped over a wall)
+            tip = sum(pads[f][1] for f in side)
+            push = -float(wrench[2])
+            on_top = push >= self.force_z_threshold and (
+                push >= self.stand_ratio * tip or push >= self.stand_force
+            )
+            if on_top and self.recentres < self.max_recentres and self._recentre(side):
                 return
-            # still standing on the object's top: closing now would push it over
+            # still standing on the object's top, or beside its side: closing now would push
+            # it over
             self.robot.arm.stop()
             if not self._retry("missed"):
                 self._close()
