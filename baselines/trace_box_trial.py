@@ -103,7 +103,12 @@ def main(argv=None) -> None:
         )
         env, strategy, _ = box_empty.trial_setup(spec)
     with open(args.out, "w") as out:
-        result = empty_box(env, Traced(strategy, env, out), max_attempts=args.attempts)
+        result = empty_box(
+            env,
+            Traced(strategy, env, out),
+            max_attempts=args.attempts,
+            max_primitives=box_empty.MAX_PRIMITIVES,  # the experiment's bounds: the same run
+        )
     env.close()
     keys = ("attempts", "emptied", "delivered", "stopped", "slides", "lost", "ends")
     print(json.dumps({k: result[k] for k in keys}))
