@@ -6,6 +6,7 @@ from types import SimpleNamespace
 import gymnasium as gym
 import mujoco
 import numpy as np
+import pytest
 from test_perception import BOX, slab
 
 import mp_gym  # noqa: F401  (registers the environments)
@@ -324,6 +325,40 @@ def test_the_slide_moves_a_slab_off_the_wall(speaker_at_wall):
     assert grasp.mode == "above"
     (segment,) = vision.last_segments
     assert clear_of_walls(segment, box)[1]  # its grasp now fits beside the wall
+
+
+@pytest.mark.parametrize("gap", [0.025, 0.03])
+def test_a_drag_that_jams_an_object_against_a_wall_stops_before_it_winds_up(gap):
+    """Random blind's wall drag from the +y wall, its leading fingers pushing the 0.5 kg weight
+    (lying along x, ``gap`` m from the -y wall) into that wall: the slide stops once the wrist
+    feels the jam, not after pressing on (189 N on the code before) until the hook slipped and
+    flung the object out of the box as it rose (random blind seed 0 runs 2 and 4)."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("weight",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    box = u.world.box
+    name = u._object_names()[0]
+    u.world.set_object_pose(u.data, name, (0.04, box.lower[1] + gap, box.lower[2] + 0.02))
+    mujoco.mj_forward(u.model, u.data)
+    for _ in range(250):
+        mujoco.mj_step(u.model, u.data)
+    press, target, roll = wall_drag((0.04, box.upper[1] - 0.01), box)
+    peak = 0.0
+    step = u.robot.step
+
+    def watched(*args, **kwargs):
+        nonlocal peak
+        step(*args, **kwargs)
+        f = u.data.sensor("wrist_force").data
+        peak = max(peak, float(np.hypot(f[0], f[1])))
+
+    u.robot.step = watched
+    outcome = slide(Arm(env), Approach((*press, 0.03), roll, mode="slide", slide_to=target))
+    after = u.world.object_pose(u.data, name)[0]
+    env.close()
+    assert outcome.events == ["hardware_failure"], outcome  # the slide gave up: blocked
+    assert peak < 60.0, peak
+    assert box.contains(after, 0.0, xy_only=True), after
 
 
 def test_vision_prefers_a_segment_whose_fingers_land_on_the_bottom():

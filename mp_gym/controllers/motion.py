@@ -8,6 +8,7 @@ the arm's servos (:class:`ProprioPlace`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -346,7 +347,10 @@ class Release(Controller):
 class Slide(Controller):
     """Eq. 6: from a hook preshape, move down onto the object, then towards the target while
     keeping the normal force within [F_min, F_max]:
-    v = x_target - x if F_min < ||F|| < F_max; -z if ||F|| <= F_min; +z if ||F|| >= F_max."""
+    v = x_target - x if F_min < ||F|| < F_max; -z if ||F|| <= F_min; +z if ||F|| >= F_max.
+    A lateral force of ``force_block`` N or more (the hand frame's x-y: the object is jammed
+    against a wall or another object, where sliding friction alone stays below ``force_max``)
+    ends the slide as a fault where it is."""
 
     kind = "slide"
 
@@ -360,9 +364,11 @@ class Slide(Controller):
         max_speed: float = 0.05,
         approach=None,
         max_descent: float = 0.25,
+        force_block: float = 25.0,
     ) -> None:
         super().__init__(robot)
         self.target = np.asarray(target, dtype=float)
+        self.force_block = force_block
         self.force_min = force_min
         self.force_max = max(force_max, force_min + 0.5)
         self.max_speed = max_speed
@@ -400,6 +406,17 @@ class Slide(Controller):
         dist = float(np.linalg.norm(self._v[:2]))
         if dist < 0.01:
             self.finish()
+            return
+        f = self.force.value  # read by force() above
+        lateral = math.hypot(f[0], f[1])
+        if lateral >= self.force_block:
+            # the object (or the hook) is jammed against a wall or another object: pressing on
+            # only winds the arm's servos up (200 N measured) until the hook slips and flings it
+            self.robot.arm.stop()
+            self.give_up(
+                f"slide: blocked, lateral force {lateral:.0f} N >= {self.force_block:g} N "
+                "(the object is against something)"
+            )
             return
         vz = 0.0
         if force <= self.force_min:
