@@ -522,3 +522,53 @@ def test_drags_move_a_marker_lying_against_each_wall_off_it():
         assert abs(end[axis] - start[axis]) > 0.02, (pos, start, end)
         assert box.contains(end, xy_only=True) and end[2] < box.lower[2] + 0.02  # still lying
     env.close()
+
+
+@pytest.mark.parametrize("x", [-0.065, -0.03])
+def test_blind_exploration_feels_a_marker_lying_along_a_wall_the_raster_leaves_unreached(x):
+    """At the raster's roll the open fingers' lowest links stay 2.3 cm off the y walls: an 18 mm
+    marker lying along one was never touched, and blind exploration called the box empty with
+    it inside (seed 1 run 3, seed 2 run 2). The probe-only rows along those walls, the hand
+    turned 90 degrees, land a finger on it: a probe-only pass finds it and drags it off."""
+    env = gym.make("BoxEmpty-Tombatossals-v0", objects=("marker",))
+    env.reset(seed=0)
+    u = env.unwrapped
+    box = u.world.box
+    u.world.set_object_pose(u.data, "marker", (x, box.upper[1] - 0.0116, 0.019), (1, 0, 0, 0))
+    mujoco.mj_forward(u.model, u.data)
+    u.settle()
+    marker = u.world.object_pose(u.data, "marker")[0]
+    strategy = BlindExploration(np.random.default_rng(0), sweep_bottom=False)
+    approach = strategy.next_approach(Arm(env))
+    env.close()
+    assert approach is not None, "the box was called empty with the marker along its wall"
+    assert approach.mode == "slide" and approach.slide_to[1] < approach.position[1]  # off it
+    assert abs(approach.position[0] - marker[0]) < 0.07  # along the 13 cm marker
+
+
+def test_slides_blocked_at_one_place_may_try_again_once_an_object_is_lifted():
+    """The slides at one place are bounded (a drag that moves nothing is not repeated for ever),
+    but what blocked them may have been another object: once one is lifted out they may try
+    again (vision's seed 1 run 1 spent its four drags at a marker while a can stood under the
+    hook's far fingers, then grasped at the marker in vain until the attempt bound)."""
+    box = BOX
+    floor = slab((0.0, -0.09), (0.13, 0.10), 0.01)
+    cloud = np.vstack([floor, slab((0.0, -0.176), (0.065, 0.009), 0.028)])
+    vision = Vision(np.random.default_rng(0))
+    modes = [vision.choose(cloud, box).mode for _ in range(5)]
+    assert modes == ["slide"] * 4 + ["above"], modes  # four drags at one place, then a grasp
+    lifted = Approach((0.05, -0.09, 0.1), 0.0, source="cluster")
+    vision.feedback(lifted, Outcome(touched=True, lifted=True))
+    assert vision.choose(cloud, box).mode == "slide"
+
+    blind = BlindExploration(np.random.default_rng(0))
+    contact, grasp = (0.0, -0.176), (0.0, -0.11)  # a marker along the -y wall, a drag's case
+    for _ in range(4):
+        assert blind._slide_plan(box, contact, grasp, top=0.03) is not None
+        blind._slides[blind._here] = blind._slides.get(blind._here, 0) + 1
+    assert blind._slide_plan(box, contact, grasp, top=0.03) is None
+    blind.feedback(
+        Approach((0.0, -0.11, 0.1), 0.0, source="object_contact"),
+        Outcome(touched=True, lifted=True),
+    )
+    assert blind._slide_plan(box, contact, grasp, top=0.03) is not None

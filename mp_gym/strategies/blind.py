@@ -123,6 +123,7 @@ class BlindExploration(Strategy):
         sweep_bottom: bool = True,
         give_up: int = 40,
         slide_walls: bool = True,
+        wall_rows: bool = True,
     ) -> None:
         super().__init__(rng)
         self.spacing = spacing
@@ -132,6 +133,7 @@ class BlindExploration(Strategy):
         self.sweep_bottom = sweep_bottom
         self.give_up = give_up
         self.slide_walls = slide_walls
+        self.wall_rows = wall_rows
         self._slides: dict[int, int] = {}  # raster spot -> objects slid off the walls there
         self._grid: list[tuple[float, float]] = []
         self._index = 0
@@ -140,15 +142,36 @@ class BlindExploration(Strategy):
         self._here = 0
         self._tries: dict[int, int] = {}
 
-    def _raster(self, box) -> list[tuple[float, float]]:
-        lo, hi = open_hand_bounds(box, self.yaw)
-        xs = np.linspace(lo[0], hi[0], max(2, int(np.ceil((hi[0] - lo[0]) / self.spacing)) + 1))
-        ys = np.linspace(lo[1], hi[1], max(2, int(np.ceil((hi[1] - lo[1]) / self.spacing)) + 1))
+    def _raster(self, box) -> list[tuple[float, float, float, bool]]:
+        """The probes of one pass: (x, y, roll, whether to sweep the bottom there). A
+        boustrophedon at the strategy's roll (Fig. 16(a)), and with ``wall_rows`` a probe-only
+        row along each of the two walls the open hand's narrow side faces: there the fingers'
+        lowest links stay 2.3 cm off the wall, so an 18 mm marker lying along it is never
+        touched (blind exploration called such boxes empty); the hand turned 90 degrees brings
+        a finger's outer face within WALL_CLEARANCE of that wall, onto the marker's top."""
         grid = []
+        lo, hi = open_hand_bounds(box, self.yaw)
+        xs, ys = self._line(lo[0], hi[0]), self._line(lo[1], hi[1])
         for i, y in enumerate(ys):  # boustrophedon, as Fig. 16(a)
             for x in xs if i % 2 == 0 else xs[::-1]:
-                grid.append((float(x), float(y)))
+                grid.append((float(x), float(y), self.yaw, True))
+        along_x = abs(np.sin(np.radians(self.yaw))) < 1e-6  # the narrow side faces the y walls
+        if self.wall_rows and (along_x or abs(np.cos(np.radians(self.yaw))) < 1e-6):
+            roll = wrap_roll_deg(self.yaw + 90.0)
+            lo, hi = open_hand_bounds(box, roll)
+            k = 1 if along_x else 0  # the axis across those walls
+            first, last = [], []
+            for v in self._line(lo[1 - k], hi[1 - k]):
+                for row, edge in ((first, lo[k]), (last, hi[k])):
+                    p = [0.0, 0.0]
+                    p[k], p[1 - k] = float(edge), float(v)
+                    row.append((*p, roll, False))
+            # the first row before the raster starts, the last one after it ends
+            grid = first[::-1] + grid + (last[::-1] if len(ys) % 2 else last)
         return grid
+
+    def _line(self, lo: float, hi: float) -> np.ndarray:
+        return np.linspace(lo, hi, max(2, int(np.ceil((hi - lo) / self.spacing)) + 1))
 
     def restart(self) -> None:
         """Begin a new whole pass (a caller found an object by other means)."""
@@ -163,12 +186,12 @@ class BlindExploration(Strategy):
         bottom_tcp = floor + FINGER_REACH
         while self._empty_probes < len(self._grid):
             self._here = self._index % len(self._grid)
-            x, y = self._grid[self._here]
+            x, y, roll, sweep = self._grid[self._here]
             self._index += 1
-            arm.move((x, y, TRANSIT_Z), self.yaw)
-            z = arm.descend_until_contact((x, y), floor, self.yaw)
+            arm.move((x, y, TRANSIT_Z), roll)
+            z = arm.descend_until_contact((x, y), floor, roll)
             if z is None:  # no contact in reach (cannot happen over a bottom): next probe
-                arm.move((x, y, TRANSIT_Z), self.yaw)
+                arm.move((x, y, TRANSIT_Z), roll)
                 self._empty_probes += 1
                 continue
             cx, cy = self._contact_xy(arm)
@@ -181,28 +204,28 @@ class BlindExploration(Strategy):
                     self._empty_probes = 0
                 else:
                     self._empty_probes += 1
-                yaw = wrap_roll_deg(self.yaw + 90.0 * (self._tries.get(self._here, 0) % 2))
+                yaw = wrap_roll_deg(roll + 90.0 * (self._tries.get(self._here, 0) % 2))
                 lo, hi = open_hand_bounds(box, yaw)
                 gx = float(np.clip(cx, lo[0], hi[0]))
                 gy = float(np.clip(cy, lo[1], hi[1]))
-                arm.move((x, y, z + 0.03), self.yaw, movement=GUARDED)
+                arm.move((x, y, z + 0.03), roll, movement=GUARDED)
                 top = z - FINGER_REACH  # the open fingertips touched its top
                 plan = self._slide_plan(box, (cx, cy), (gx, gy), top)
                 if plan is not None:
                     self._slides[self._here] = self._slides.get(self._here, 0) + 1
-                    press, target, roll = plan
+                    press, target, hook_roll = plan
                     return Approach(
-                        (*press, top), roll, mode="slide", source="slide", slide_to=target
+                        (*press, top), hook_roll, mode="slide", source="slide", slide_to=target
                     )
                 return Approach((gx, gy, z + 0.03), yaw, source="object_contact")
-            if on_wall or not self.sweep_bottom:  # the box itself: next probe
-                arm.move((x, y, TRANSIT_Z), self.yaw)
+            if on_wall or not (sweep and self.sweep_bottom):  # the box, or probe only here
+                arm.move((x, y, TRANSIT_Z), roll)
                 self._empty_probes += 1
                 continue
             # the bottom: move along it with the fingers until a tactile contact (the grasp)
             self._empty_probes += 1
             return Approach(
-                (x, y, z), self.yaw, mode="here", always_counts=False, source="bottom_sweep"
+                (x, y, z), roll, mode="here", always_counts=False, source="bottom_sweep"
             )
         self.gave_up = self._fruitless >= self.give_up
         return None
@@ -211,8 +234,9 @@ class BlindExploration(Strategy):
         """An object touched so near a wall that the grasp, kept inside the walls, lands 2 cm
         or more off the contact: slide it off the wall by as much (the hook pressing it at the
         contact, as near as the hand's footprint keeps off the rims), twice at most per raster
-        spot, if it is low; dragged off the wall (:func:`~mp_gym.strategies.footprint.
-        wall_drag`) where the hook cannot press it there. None: grasp it where it is."""
+        spot (since an object was last lifted), if it is low; dragged off the wall
+        (:func:`~mp_gym.strategies.footprint.wall_drag`) where the hook cannot press it there.
+        None: grasp it where it is."""
         move = np.subtract(grasp, contact)
         distance = float(np.hypot(*move))
         low = top - box.lower[2] <= SLIDE_MAX_HEIGHT
@@ -249,6 +273,8 @@ class BlindExploration(Strategy):
             self._fruitless = 0
             self._empty_probes = 0
             self._tries[self._here] = 0
+            # what blocked a slide may have been this object: the slides may try again
+            self._slides.clear()
             return
         if not (outcome.touched or approach.source == "object_contact"):
             return  # a sweep that met nothing

@@ -55,7 +55,8 @@ class Vision(Strategy):
     slide counts as an attempt): a speaker lying flat 1 cm from a wall has no grasp a finger
     fits beside. One whose top the palm cannot reach there (an 18 mm marker along a wall) is
     dragged off the wall instead (:func:`~mp_gym.strategies.footprint.wall_drag`, four times
-    at most at one place).
+    at most at one place). The counts start again whenever an object is lifted out: a slide
+    another object blocked may go through now.
     """
 
     name = "vision"
@@ -175,7 +176,12 @@ class Vision(Strategy):
     def feedback(self, approach: Approach, outcome: Outcome) -> None:
         if self._feeling:
             self._touch.feedback(approach, outcome)
-        elif approach.mode != "slide" and not outcome.lifted:
+        elif outcome.lifted:
+            # a slide another object blocked may go through now (vision's seed 1 run 1 spent
+            # its four drags at the marker with the can under the hook's far fingers, then
+            # grasped at the marker in vain until the attempt bound)
+            self._slid.clear()
+        elif approach.mode != "slide":
             self._failed.append(self._centre)
 
 
