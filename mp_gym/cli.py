@@ -218,6 +218,8 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
             "--embodiment applies to grasp-robustness only (box-empty runs the paper's "
             "Tombatossals, cross-embodiment every installed robot)"
         )
+    if args.strategies is not None and targets != ("box-empty",):
+        raise MpGymError("--strategies applies to box-empty only (the strategies it compares)")
     if args.out is not None:  # before any work, for every experiment of "all"
         for name in targets:
             check_out_dir(args.out, name)
@@ -234,6 +236,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         ("--backend", backend),
         ("--address", args.address),
         ("--embodiment", args.embodiment),
+        ("--strategies", ",".join(args.strategies) if args.strategies is not None else None),
     ):
         if value is not None:
             argv += [flag, str(value)]
@@ -255,6 +258,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
             progress=not args.quiet,
             command=shlex.join(argv),
             embodiment=args.embodiment,
+            strategies=args.strategies,
             resume=args.resume,
         )
         for path in files:
@@ -443,6 +447,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--embodiment",
         metavar="NAME",
         help="grasp-robustness on another installed robot (default: Tombatossals, the paper's)",
+    )
+    exp.add_argument(
+        "--strategies",
+        type=lambda text: [name.strip() for name in text.split(",") if name.strip()],
+        metavar="NAME,...",
+        help="box-empty with only these strategies, e.g. vision (default: random_blind, "
+        "blind_exploration, vision)",
     )
     exp.set_defaults(func=_cmd_experiment)
 

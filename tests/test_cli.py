@@ -213,3 +213,19 @@ def test_run_names_an_invalid_plans_line_once(tmp_path, capsys):
     assert main(["run", str(bad), "--embodiment", "melfa"]) == 2
     err = capsys.readouterr().err
     assert err.count(f"{bad}:2:") == 1 and "unknown state type 'grap'" in err
+
+
+def test_experiment_strategies_names_what_is_wrong(capsys):
+    """``--strategies`` selects box-empty's strategies; an unknown one, or another experiment,
+    is refused before any trial runs, naming what would be right."""
+    from mp_gym.experiments import box_empty
+
+    assert main(["experiment", "box-empty", "--strategies", "vision,telepathy"]) == 2
+    assert "unknown telepathy; valid: random_blind, blind_exploration, vision" in (
+        capsys.readouterr().err
+    )
+    assert main(["experiment", "grasp-robustness", "--strategies", "vision"]) == 2
+    assert "applies to box-empty only" in capsys.readouterr().err
+    specs = box_empty.trial_specs(2, 1, strategies=("vision",))
+    full = [s for s in box_empty.trial_specs(2, 1) if s["strategy"] == "vision"]
+    assert specs == full  # a strategy's trials are the same whether run alone or with the others

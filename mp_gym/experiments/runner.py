@@ -266,6 +266,7 @@ def run_experiment(
     progress: bool = True,
     command: str | None = None,
     embodiment: str | None = None,
+    strategies: Sequence[str] | None = None,
     resume: bool = False,
 ) -> tuple[dict, list[Path]]:
     """Run experiment ``name``; returns its summary and the files written (none without ``out``).
@@ -280,6 +281,8 @@ def run_experiment(
         command: what ran it, for the provenance (default: this Python call).
         embodiment: the robot, for an experiment that takes one (grasp-robustness: its
             ``trial_specs`` has an ``embodiment`` argument); None: the experiment's own.
+        strategies: only these of an experiment that compares strategies (box-empty's
+            ``STRATEGIES``); None: all of them.
         resume: reuse the trials recorded in ``out``'s journal (:func:`journal_path`) by this
             commit and run only the others; without it, a run starts its journal afresh.
 
@@ -314,6 +317,19 @@ def run_experiment(
             )
         embodiments.module(embodiment)  # an unknown or broken robot: its error, before any work
         options["embodiment"] = embodiment
+    if strategies is not None:
+        valid = getattr(module, "STRATEGIES", None)
+        if valid is None:
+            raise MpGymError(
+                f"--strategies: {name} compares no strategies; it applies to box-empty"
+            )
+        unknown = [s for s in strategies if s not in valid]
+        if unknown or not strategies:
+            raise MpGymError(
+                f"--strategies: unknown {', '.join(unknown) or '(none given)'}; "
+                f"valid: {', '.join(valid)}"
+            )
+        options["strategies"] = tuple(dict.fromkeys(strategies))
     specs = [spec for s in seed_values for spec in module.trial_specs(n, s, **options)]
     _check_distinct(specs)
     from mp_gym.provenance import provenance
