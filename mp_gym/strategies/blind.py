@@ -108,6 +108,9 @@ class BlindExploration(Strategy):
             only, the next probe follows).
         give_up: fruitless touches in a row (touched, not lifted) after which touches no longer
             keep the exploration going.
+        slide_walls: slide (or drag) an object touched against a wall off it before grasping.
+        wall_rows: probe along the walls the raster's open hand does not reach (see
+            :meth:`_raster`).
     """
 
     name = "blind_exploration"
