@@ -40,6 +40,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import signal
 import sys
 import time
 from pathlib import Path
@@ -315,16 +316,16 @@ def planner_demonstrations(
     record, per step, the observation dict, the action as the policy stores it and the discounted
     return from that step. Seeds ``seed + i``, split over ``workers`` processes; returns arrays
     and the planner's success rate."""
-    from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import get_context
 
     seeds = [seed + i for i in range(episodes)]
     shares = [seeds[k::workers] for k in range(workers) if seeds[k::workers]]
     if len(shares) > 1:
-        with ProcessPoolExecutor(len(shares), mp_context=get_context("spawn")) as pool:
-            n = len(shares)
-            parts = list(
-                pool.map(_planner_episodes, [env_id] * n, shares, [gamma] * n, [env_kwargs] * n)
+        # a Pool (not a ProcessPoolExecutor, which waits for its running tasks) terminates its
+        # workers on leaving the block, also when the run is stopped half-way
+        with get_context("spawn").Pool(len(shares)) as pool:
+            parts = pool.starmap(
+                _planner_episodes, [(env_id, share, gamma, env_kwargs) for share in shares]
             )
     else:
         parts = [_planner_episodes(env_id, seeds, gamma, env_kwargs)]
@@ -494,20 +495,39 @@ def parse_args(argv=None):
     return args
 
 
+def stop_on_sigterm() -> None:
+    """Make SIGTERM (``kill``, a scheduler's time limit) unwind the run as Ctrl-C does, so that
+    its ``finally`` saves the model and closes the SubprocVecEnv workers: killed outright, the
+    process would leave its workers running with no parent."""
+
+    def handler(signum, frame):
+        raise SystemExit(128 + signum)
+
+    signal.signal(signal.SIGTERM, handler)
+
+
 def main(argv=None) -> dict:
     import torch
 
     args = parse_args(argv)
     torch.set_num_threads(1)
+    env_kwargs = env_setup(args.env_kwargs, args.action_frame)
+    venv = normalize(
+        make_vec_env(args.env, args.algo, args.seed, args.n_envs, env_kwargs), args.algo
+    )
+    try:
+        return train_on(args, venv, env_kwargs)
+    finally:
+        venv.close()  # stops the workers, however the run ends
+
+
+def train_on(args, venv, env_kwargs: dict) -> dict:
+    """The run of :func:`main` on its (normalised) vec env; returns and writes its run.json."""
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     # the code and commit the run starts from (a commit made while it trains is not its code)
     started_on, started_at = code_hash(), git_state()[0]
     overrides = json.loads(args.hyper)
-    env_kwargs = env_setup(args.env_kwargs, args.action_frame)
-    venv = normalize(
-        make_vec_env(args.env, args.algo, args.seed, args.n_envs, env_kwargs), args.algo
-    )
     tb = str(out / "tb") if args.tensorboard else None
     model = build_model(args.algo, venv, args.seed, tb, overrides)
     t0 = time.time()
@@ -536,7 +556,6 @@ def main(argv=None) -> dict:
         wall, rl_wall = time.time() - t0, time.time() - t_rl
         model.save(out / "model.zip")
         venv.save(str(out / "vecnormalize.pkl"))
-        venv.close()
     hyper = {**HYPERS[args.algo], **overrides}
     run = {
         "env": args.env,
@@ -563,4 +582,5 @@ def main(argv=None) -> dict:
 
 
 if __name__ == "__main__":
+    stop_on_sigterm()
     main()

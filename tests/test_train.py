@@ -175,3 +175,82 @@ def test_bad_training_options_are_usage_errors_that_say_why(capsys, extra, says)
     with pytest.raises(SystemExit) as exit_:
         train.parse_args(argv)
     assert exit_.value.code == 2 and says in capsys.readouterr().err
+
+
+def running(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie (Linux /proc)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def descendants(pid: int) -> set[int]:
+    """The running processes under ``pid`` (Linux /proc)."""
+    parents: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if fields[0] != "Z":
+            parents.setdefault(int(fields[1]), []).append(int(stat.parent.name))
+    found, todo = set(), [pid]
+    while todo:
+        for child in parents.get(todo.pop(), []):
+            found.add(child)
+            todo.append(child)
+    return found
+
+
+def pool_workers(pid: int) -> set[int]:
+    """The processes ``pid`` spawned itself (the demonstrations' pool; the SubprocVecEnv's
+    workers are the forkserver's children)."""
+    return {
+        child
+        for child in descendants(pid)
+        if b"spawn_main" in Path(f"/proc/{child}/cmdline").read_bytes()
+        and Path(f"/proc/{child}/stat").read_text().rsplit(")", 1)[1].split()[1] == str(pid)
+    }
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.parametrize("phase", ["demonstrations", "learning"])
+def test_a_run_stopped_by_sigterm_stops_its_workers_and_saves_what_it_learnt(tmp_path, phase):
+    import signal
+    import subprocess
+    import time
+
+    out = tmp_path / "run"
+    # the planner's demonstrations take minutes; PPO's learning runs on for 10^6 steps
+    args = (
+        ["--algo", "hybrid_ppo", "--bc-episodes", "400"]
+        if phase == "demonstrations"
+        else ["--algo", "ppo", "--hyper", json.dumps({"n_steps": 8, "n_epochs": 1})]
+    )
+    proc = subprocess.Popen(
+        [sys.executable, str(BASELINES / "train.py"), "--env", "GraspRobustness-Melfa-v0",
+         "--timesteps", "1000000", "--n-envs", "2", "--out", str(out), *args],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 300
+        while not (
+            len(pool_workers(proc.pid)) == 2
+            if phase == "demonstrations"
+            else (out / "episodes.csv").is_file()
+        ):
+            assert proc.poll() is None, proc.stderr.read().decode()[-2000:]
+            assert time.monotonic() < deadline, f"no {phase} after 300 s"
+            time.sleep(0.2)
+        workers = descendants(proc.pid)
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=120) == 128 + signal.SIGTERM
+    finally:
+        proc.kill()
+    deadline = time.monotonic() + 30
+    while (left := {p for p in workers if running(p)}) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not left, f"workers {sorted(left)} still running after the run stopped"
+    if phase == "learning":
+        assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
