@@ -1,6 +1,6 @@
 """Scripted planners over the Dict primitive action, the reference for the learners.
 
-Both act on the unwrapped env's Dict action (``env.unwrapped.step``-compatible dicts) and read only
+They act on the unwrapped env's Dict action (``env.unwrapped.step``-compatible dicts) and read only
 what a real system has: the task's vision estimate (``info["approach"]``), the depth camera's grasp
 proposal (:class:`mp_gym.wrappers.VisionProposal`, the same one the learners observe), the
 abstract events of the last primitive and the grasp detector.
@@ -10,6 +10,8 @@ abstract events of the last primitive and the grasp detector.
 * :class:`VisionBoxPlanner` (BoxEmpty, on an env wrapped in ``VisionProposal``): the experiments'
   vision strategy of Sec. 5.2 (:class:`mp_gym.strategies.Vision`) and their pick and place loop,
   one primitive per step.
+* :class:`PushPickPlanner` (PushPick): Fig. 18's push away, then pick and place, from the task's
+  perception of the objects' cluster (``info["approach"]``).
 
 A planner is ``reset(env, info)`` then ``act(env, obs, info) -> dict`` once per step.
 """
@@ -23,9 +25,11 @@ from mp_gym.vocabulary import Movement, Preshape, Primitive
 
 _P = list(Primitive)
 MOVE, TRANSPORT = _P.index(Primitive.MOVE), _P.index(Primitive.TRANSPORT)
+PUSH = _P.index(Primitive.PUSH)
 GRASP, RELEASE = _P.index(Primitive.GRASP), _P.index(Primitive.RELEASE)
 FREE, GUARDED = list(Movement).index(Movement.FREE), list(Movement).index(Movement.GUARDED)
 OPEN, CYLINDRICAL = list(Preshape).index(Preshape.OPEN), list(Preshape).index(Preshape.CYLINDRICAL)
+PARALLEL = list(Preshape).index(Preshape.PARALLEL)
 HOOK = list(Preshape).index(Preshape.HOOK)
 
 
@@ -144,10 +148,60 @@ class VisionBoxPlanner:
         return env_action(**first)
 
 
+class PushPickPlanner:
+    """PushPick: Fig. 18's two ASMs, push away then pick and place, as one primitive per step,
+    from the task's perception (``info["approach"]``: the objects' cluster, its x-y bounds).
+
+    The blocker stands at the cluster's -y end, the target at its +y end (the task's layout);
+    their centres lie half their models' depth (``world.object(name)``, the objects' shapes, not
+    their poses) in from those ends. The closed hand comes down beside the blocker at -x, pushes
+    it ``push`` metres along +x and goes up; then the target is grasped from above, lifted,
+    carried over the tray, put down until contact and released."""
+
+    def __init__(self, push: float = 0.22, push_z: float = 0.07) -> None:
+        self.push, self.push_z = push, push_z
+
+    def reset(self, env, info) -> None:
+        from mp_gym.strategies import TRANSIT_Z, deliver, env_action, tray_places
+
+        u = env.unwrapped
+        xmin, ymin, xmax, ymax = info["approach"]["bounds"]
+        top = float(info["approach"]["position"][2])  # the cluster's top + the approach height
+
+        def depth(name):
+            model = u.world.object(name)
+            return float(model.extent_upper[1] - model.extent_lower[1])
+
+        x = 0.5 * (xmin + xmax)
+        blocker_y = ymin + 0.5 * depth("blocker")
+        target_y = ymax - 0.5 * depth("target")
+        start = x - 0.5 * self.push
+        place = tray_places(u.world.tray)[0]
+        self.plan = [
+            _action(MOVE, [start, blocker_y, TRANSIT_Z], preshape=PARALLEL),
+            _action(MOVE, [start, blocker_y, self.push_z], movement=GUARDED, preshape=PARALLEL),
+            _action(PUSH, [start + self.push, blocker_y, self.push_z], movement=GUARDED),
+            _action(MOVE, [start + self.push, blocker_y, TRANSIT_Z], movement=GUARDED),
+            _action(MOVE, [x, target_y, top], preshape=CYLINDRICAL),
+            _action(GRASP, preshape=CYLINDRICAL),
+            _action(TRANSPORT, [x, target_y, TRANSIT_Z], movement=GUARDED),
+            *(env_action(**a) for a in deliver(0.0, place)),
+            _action(RELEASE),
+        ]
+
+    def act(self, env, obs, info) -> dict:
+        # after the plan: hold still where the hand is (the episode ends on delivery)
+        return self.plan.pop(0) if self.plan else GraspPlanner._hold(env)
+
+
 def planner_for(env_id: str):
     """The scripted planner of an env id."""
     if env_id.startswith("GraspRobustness"):
         return GraspPlanner()
     if env_id.startswith("BoxEmpty"):
         return VisionBoxPlanner()
-    raise ValueError(f"no scripted planner for {env_id!r}; valid: GraspRobustness-*, BoxEmpty-*")
+    if env_id.startswith("PushPick"):
+        return PushPickPlanner()
+    raise ValueError(
+        f"no scripted planner for {env_id!r}; valid: GraspRobustness-*, BoxEmpty-*, PushPick-*"
+    )

@@ -67,11 +67,12 @@ def scripted_actions(env, info: dict) -> list[dict]:
     does real work; primitives the embodiment lacks (``action_masks``) are left out.
     """
     from mp_gym.envs.spaces import to_normalised
+    from mp_gym.envs.tasks import GraspRobustnessEnv
 
     u = env.unwrapped
     name = u._object_names()[0]
     pos, _ = u.world.object_pose(u.data, name)
-    if "approach" in info and info["approach"].get("position") is not None:
+    if isinstance(u, GraspRobustnessEnv):  # its estimate is of that object (PushPick's: of two)
         target = np.asarray(info["approach"]["position"], dtype=float)
     else:
         target = np.array([pos[0], pos[1], pos[2] + u.world.object(name).extent_upper[2] + 0.06])

@@ -28,8 +28,8 @@ file with the envs). Each env's flat observation is a `Box(-inf, inf, (n,), floa
   `object.*` entries are the simulator's ground truth, which no robot senses; for referees,
   ablations and debugging, not for a policy meant to run on a robot;
 - `"blind"`: the same without the `object.*` entries: what the robot senses, and what its
-  perception gives where the task has it (GraspRobustness's `approach_*` estimate). The
-  learners of `baselines/train.py` see this one;
+  perception gives where the task has it (GraspRobustness's `approach_*` estimate, PushPick's
+  `approach_*` and `objects_bounds`). The learners of `baselines/train.py` see this one;
 - `"depth"` (robots with a depth camera): `Dict(proprio=<the blind vector>,
   depth=Box(0, 10, (H, W), float32))`, the head camera's depth image in metres.
 

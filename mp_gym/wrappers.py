@@ -130,8 +130,9 @@ class DiscretePrimitiveAction(gym.ActionWrapper, gym.utils.RecordConstructorArgs
 
 class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
     """The Dict action's pose relative to the task's perception estimate of the approach
-    (``info["approach"]`` of each reset: GraspRobustness), as RAPS and MAPLE parameterise their
-    primitives relative to what the robot perceives rather than to the workspace.
+    (``info["approach"]`` of each reset: GraspRobustness's object, PushPick's objects' cluster),
+    as RAPS and MAPLE parameterise their primitives relative to what the robot perceives rather
+    than to the workspace.
 
     ``position`` spans ``reach`` metres per axis around where the estimated approach starts (0 is
     the estimate); ``yaw`` and ``tilt`` add to the estimate's, in the action's normalised units,
@@ -155,7 +156,7 @@ class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
             raise ParameterError(
                 f"EstimateRelativeAction needs the task's approach estimate (info['approach']); "
                 f"{self.env.spec.id if self.env.spec else self.env} gives none: use it on a "
-                "GraspRobustness-* env"
+                "GraspRobustness-* or PushPick-* env"
             )
         self._origin = (
             np.asarray(approach["position"], dtype=float),

@@ -118,3 +118,28 @@ def test_an_object_leaning_on_a_wall_is_a_segment_though_it_rises_steeply():
     (alone,) = box_segments(flat, BOX)
     beside = max(segments, key=lambda s: s.centroid[0])
     assert np.allclose(alone.centroid, beside.centroid) and alone.count == beside.count
+
+
+@pytest.mark.parametrize("robot", ["Tombatossals", "Melfa"])
+def test_push_pick_sees_target_and_blocker_as_one_cluster_and_observes_its_bounds(robot):
+    """The objects' x-y bounds from the depth cloud (tray left out) cover the two objects' true
+    footprint (the referee's poses and models) within 1 cm, and are what the observation ends
+    with; the blind observation holds no object pose."""
+    env = gym.make(f"PushPick-{robot}-v0", observation_mode="blind")
+    u = env.unwrapped
+    for seed in range(4):
+        obs, info = env.reset(seed=seed)
+        lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
+        for name in ("target", "blocker"):
+            pos = u.world.object_pose(u.data, name)[0][:2]
+            model = u.world.object(name)
+            lo = np.minimum(lo, pos + model.extent_lower[:2])
+            hi = np.maximum(hi, pos + model.extent_upper[:2])
+        bounds = np.asarray(info["approach"]["bounds"])
+        np.testing.assert_allclose(bounds, [*lo, *hi], atol=0.01, err_msg=f"seed {seed}")
+        np.testing.assert_allclose(obs[-4:], bounds, atol=1e-6)
+        np.testing.assert_allclose(obs[-11:-8], info["approach"]["position"], atol=1e-6)
+        assert len(obs) == u.observation_space.shape[0]
+    names = [e.name for e in u.observation_entries()]
+    assert not any(n.startswith("object.") for n in names), names
+    env.close()

@@ -15,7 +15,7 @@ import numpy as np
 
 from mp_gym.envs.primitive_env import ObservationEntry, PrimitiveEnv
 from mp_gym.errors import UnknownNameError, choices
-from mp_gym.perception import estimate_top_grasp
+from mp_gym.perception import clusters, estimate_top_grasp, point_cloud, top_grasp
 from mp_gym.vocabulary import Event, Primitive
 from mp_gym.world import ObjectPlacement, place_objects_in_box
 
@@ -152,6 +152,30 @@ class BoxEmptyEnv(PrimitiveEnv):
         return {**super()._task_kwargs(), **self._task}
 
 
+def _approach_entries(estimate: str) -> list[ObservationEntry]:
+    """The observation entries of a top-grasp estimate (:func:`_approach_vector`)."""
+    return [
+        ObservationEntry("approach_position", 3, "m", f"{estimate}: where it starts, world"),
+        ObservationEntry("approach_direction", 3, "unit vector", f"{estimate}: its axis"),
+        ObservationEntry("approach_yaw", 1, "deg", f"{estimate}: the env's yaw"),
+    ]
+
+
+def _approach_vector(approach: dict) -> np.ndarray:
+    """An :func:`~mp_gym.perception.estimate_top_grasp` estimate as observed (zeros before one)."""
+    return np.concatenate(
+        [
+            approach.get("position", np.zeros(3)),
+            approach.get("direction", np.zeros(3)),
+            [approach.get("yaw", 0.0)],
+        ]
+    )
+
+
+def _approach_info(approach: dict) -> dict[str, Any]:
+    return {k: np.asarray(v).tolist() for k, v in approach.items()}
+
+
 class GraspRobustnessEnv(PrimitiveEnv):
     """Sec. 5.1: grasp one household object from a vision estimate, lift it, hold it.
 
@@ -216,19 +240,10 @@ class GraspRobustnessEnv(PrimitiveEnv):
 
     def _proprio_entries(self) -> list[ObservationEntry]:
         estimate = "the approach estimate of the top grasp (perception, with the approach error)"
-        return [
-            *super()._proprio_entries(),
-            ObservationEntry("approach_position", 3, "m", f"{estimate}: where it starts, world"),
-            ObservationEntry("approach_direction", 3, "unit vector", f"{estimate}: its axis"),
-            ObservationEntry("approach_yaw", 1, "deg", f"{estimate}: the env's yaw"),
-        ]
+        return [*super()._proprio_entries(), *_approach_entries(estimate)]
 
     def _proprio(self) -> np.ndarray:
-        a = self.approach
-        extra = np.concatenate(
-            [a.get("position", np.zeros(3)), a.get("direction", np.zeros(3)), [a.get("yaw", 0.0)]]
-        )
-        return np.concatenate([super()._proprio(), extra])
+        return np.concatenate([super()._proprio(), _approach_vector(self.approach)])
 
     def _sample_task(self) -> None:
         rng = self.np_random
@@ -260,7 +275,7 @@ class GraspRobustnessEnv(PrimitiveEnv):
 
     def _task_info(self) -> dict[str, Any]:
         return {
-            "approach": {k: np.asarray(v).tolist() for k, v in self.approach.items()},
+            "approach": _approach_info(self.approach),
             "is_success": self._success,
         }
 
@@ -272,6 +287,14 @@ class PushPickEnv(PrimitiveEnv):
     """Sec. 5.3 (Fig. 18): a blocker stands right beside the target, so the hand cannot close
     around the target; push the blocker away, then pick the target and place it in the tray.
 
+    The paper's robots were "given estimates of the pose of the objects". Here they come from the
+    depth cloud, as GraspRobustness's do (:func:`mp_gym.perception.estimate_top_grasp`, the tray
+    left out): 8 mm apart, target and blocker are one cluster, so the estimate is that cluster's
+    top grasp (:func:`mp_gym.perception.top_grasp`: above its centroid, the hand across its
+    narrow side) and its x-y bounds, the target at its +y end and the blocker at its -y end. It
+    is in ``info["approach"]`` and at the end of the observation (position 3, direction 3, yaw 1,
+    bounds 4); ``approach_error`` perturbs the approach as GraspRobustness's.
+
     ==========  ============================================================================
     reward      +0.5 once the blocker is at least ``clear_distance`` from the target;
                 +1 once the target rests in the tray out of the hand; -primitive_cost
@@ -280,7 +303,7 @@ class PushPickEnv(PrimitiveEnv):
     ==========  ============================================================================
     """
 
-    _episode_state = (*PrimitiveEnv._episode_state, "_cleared", "_delivered")
+    _episode_state = (*PrimitiveEnv._episode_state, "approach", "_cleared", "_delivered")
 
     def __init__(
         self,
@@ -289,11 +312,22 @@ class PushPickEnv(PrimitiveEnv):
         target: str = "can",
         blocker: str = "juice_box",
         clear_distance: float = 0.10,
+        approach_error: tuple[float, float] | None = None,
+        approach_height: float = 0.10,
         **kwargs,
     ) -> None:
         self.target, self.blocker = _check_objects([target, blocker])
         self.clear_distance = float(clear_distance)
-        self._task = {"target": target, "blocker": blocker, "clear_distance": clear_distance}
+        self.approach_error = tuple(approach_error) if approach_error else None
+        self.approach_height = float(approach_height)
+        self._task = {
+            "target": target,
+            "blocker": blocker,
+            "clear_distance": clear_distance,
+            "approach_error": self.approach_error,
+            "approach_height": approach_height,
+        }
+        self.approach: dict[str, Any] = {}
         self._cleared = self._delivered = False
         super().__init__(embodiment, **kwargs)
 
@@ -315,6 +349,36 @@ class PushPickEnv(PrimitiveEnv):
         gap = 0.5 * (self._footprint("target") + self._footprint("blocker")) + 0.008
         self.world.set_object_pose(self.data, "blocker", (x, y - gap, blocker[2]), bq)
         self._cleared = self._delivered = False
+        mujoco.mj_forward(self.model, self.data)
+        # the objects' points: the tray (a fixture the cell knows) and a margin for its wall's
+        # outer face left out, and one cluster of both objects (3 cm cells join the two, which
+        # 1 cm cells split where the camera sees the gap between them)
+        found = clusters(
+            point_cloud(self.robot),
+            upper=(0.35, self.world.tray.lower[1] - 0.015, 0.25),
+            cell=0.03,
+        )
+        objects = max(found, key=lambda c: c.count) if found else None
+        self.approach = top_grasp(
+            objects, self.approach_height, self.approach_error, self.stream("approach")
+        )
+
+    def _proprio_entries(self) -> list[ObservationEntry]:
+        estimate = "the approach estimate of the top grasp of the objects' cluster (perception)"
+        return [
+            *super()._proprio_entries(),
+            *_approach_entries(estimate),
+            ObservationEntry(
+                "objects_bounds",
+                4,
+                "m",
+                "the objects' cluster (perception): min x, min y, max x, max y, world",
+            ),
+        ]
+
+    def _proprio(self) -> np.ndarray:
+        bounds = self.approach.get("bounds", np.zeros(4))
+        return np.concatenate([super()._proprio(), _approach_vector(self.approach), bounds])
 
     def _footprint(self, name: str) -> float:
         info = self.world.object(name)
@@ -340,7 +404,11 @@ class PushPickEnv(PrimitiveEnv):
         return self._delivered
 
     def _task_info(self) -> dict[str, Any]:
-        return {"cleared": self._cleared, "is_success": self._delivered}
+        return {
+            "approach": _approach_info(self.approach),
+            "cleared": self._cleared,
+            "is_success": self._delivered,
+        }
 
     def _task_kwargs(self) -> dict:
         return {**super()._task_kwargs(), **self._task}

@@ -14,7 +14,7 @@ Perception reads a robot or arrays, never an env; angles follow :mod:`mp_gym.geo
 from mp_gym.perception.cloud import cell_camera_cloud, point_cloud
 from mp_gym.perception.clusters import Cluster, clusters, principal_axes
 from mp_gym.perception.segmentation import HeightMap, Segment, box_segments
-from mp_gym.perception.top_grasp import estimate_top_grasp, grasp_roll_deg
+from mp_gym.perception.top_grasp import estimate_top_grasp, grasp_roll_deg, top_grasp
 
 __all__ = [
     "Cluster",
@@ -27,4 +27,5 @@ __all__ = [
     "grasp_roll_deg",
     "point_cloud",
     "principal_axes",
+    "top_grasp",
 ]

@@ -25,6 +25,8 @@ class Cluster:
     minor_axis: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0]))
     #: sqrt of the ratio of the xy covariance's eigenvalues, small over large (1: round).
     roundness: float = 1.0
+    #: (4,) x-y bounds of its points: min x, min y, max x, max y (metres, world).
+    bounds: np.ndarray = field(default_factory=lambda: np.zeros(4))
 
 
 def clusters(
@@ -87,6 +89,7 @@ def clusters(
                 len(members),
                 minor,
                 roundness,
+                np.concatenate([group[:, :2].min(axis=0), group[:, :2].max(axis=0)]),
             )
         )
     return found
