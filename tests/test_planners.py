@@ -84,3 +84,31 @@ def test_push_pick_planner_pushes_the_blocker_away_then_delivers_the_target(robo
         delivered += bool(info["is_success"] and pushed)
     assert delivered >= 3, f"{delivered} of 4 delivered after the push"
     env.close()
+
+
+def test_push_pick_carry_progress_sums_to_the_distance_the_target_came_closer():
+    """Potential-based: whatever the path, the terms sum to k times (start distance - end
+    distance) to the tray; the target delivered into the tray ends at distance 0."""
+    from planners import PushPickPlanner
+
+    from mp_gym.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="carry_progress"):
+        gym.make("PushPick-Melfa-v0", carry_progress=-1.0)
+    env = gym.make("PushPick-Melfa-v0", carry_progress=2.0)
+    obs, info = env.reset(seed=0)
+    start = env.unwrapped._target_to_tray()
+    assert start > 0.05
+    planner = PushPickPlanner()
+    planner.reset(env, info)
+    total = 0.0
+    for _ in range(12):
+        obs, _, terminated, truncated, info = env.step(planner.act(env, obs, info))
+        total += info["reward_terms"]["carry_progress"]
+        if terminated or truncated:
+            break
+    assert info["is_success"]
+    assert abs(total - 2.0 * start) < 1e-9
+    plain = gym.make("PushPick-Melfa-v0")
+    plain.reset(seed=0)
+    assert "carry_progress" not in plain.step({"primitive": 0})[4]["reward_terms"]

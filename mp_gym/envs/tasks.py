@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 
 from mp_gym.envs.primitive_env import ObservationEntry, PrimitiveEnv
-from mp_gym.errors import UnknownNameError, choices
+from mp_gym.errors import ParameterError, UnknownNameError, choices
 from mp_gym.perception import clusters, estimate_top_grasp, point_cloud, top_grasp
 from mp_gym.vocabulary import Event, Primitive
 from mp_gym.world import ObjectPlacement, place_objects_in_box
@@ -297,13 +297,26 @@ class PushPickEnv(PrimitiveEnv):
 
     ==========  ============================================================================
     reward      +0.5 once the blocker is at least ``clear_distance`` from the target;
-                +1 once the target rests in the tray out of the hand; -primitive_cost
+                +1 once the target rests in the tray out of the hand; -primitive_cost;
+                with ``carry_progress`` = k > 0, also k per metre the target's x-y distance
+                to the tray shrank in the step (negative where it grew)
     terminated  the target delivered
     truncated   registration's ``max_episode_steps`` (20)
     ==========  ============================================================================
+
+    ``carry_progress`` is potential-based shaping (Ng et al. 1999, the potential -k times that
+    distance): over an episode its terms sum to k times the distance the target came closer,
+    whatever the path, so it cannot be farmed and leaves the best policies the best. Off by
+    default; for learners (``baselines/train.py --env-kwargs``).
     """
 
-    _episode_state = (*PrimitiveEnv._episode_state, "approach", "_cleared", "_delivered")
+    _episode_state = (
+        *PrimitiveEnv._episode_state,
+        "approach",
+        "_cleared",
+        "_delivered",
+        "_to_tray",
+    )
 
     def __init__(
         self,
@@ -314,10 +327,17 @@ class PushPickEnv(PrimitiveEnv):
         clear_distance: float = 0.10,
         approach_error: tuple[float, float] | None = None,
         approach_height: float = 0.10,
+        carry_progress: float = 0.0,
         **kwargs,
     ) -> None:
         self.target, self.blocker = _check_objects([target, blocker])
         self.clear_distance = float(clear_distance)
+        if not (np.isfinite(carry_progress) and carry_progress >= 0.0):
+            raise ParameterError(
+                f"carry_progress = {carry_progress!r}: expected reward per metre >= 0 (0: off)"
+            )
+        self.carry_progress = float(carry_progress)
+        self._to_tray = 0.0
         self.approach_error = tuple(approach_error) if approach_error else None
         self.approach_height = float(approach_height)
         self._task = {
@@ -326,6 +346,7 @@ class PushPickEnv(PrimitiveEnv):
             "clear_distance": clear_distance,
             "approach_error": self.approach_error,
             "approach_height": approach_height,
+            "carry_progress": carry_progress,
         }
         self.approach: dict[str, Any] = {}
         self._cleared = self._delivered = False
@@ -363,6 +384,18 @@ class PushPickEnv(PrimitiveEnv):
             objects, self.approach_height, self.approach_error, self.stream("approach")
         )
 
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        out = super().reset(seed=seed, options=options)
+        self._to_tray = self._target_to_tray()  # where the reset left it (jitter included)
+        return out
+
+    def _target_to_tray(self) -> float:
+        """The target's x-y distance (m) to the tray's area (0 over it): the referee's."""
+        xy = self.world.object_pose(self.data, "target")[0][:2]
+        tray = self.world.tray
+        lower, upper = np.asarray(tray.lower[:2]), np.asarray(tray.upper[:2])
+        return float(np.linalg.norm(np.maximum(0.0, np.maximum(lower - xy, xy - upper))))
+
     def _proprio_entries(self) -> list[ObservationEntry]:
         estimate = "the approach estimate of the top grasp of the objects' cluster (perception)"
         return [
@@ -398,6 +431,10 @@ class PushPickEnv(PrimitiveEnv):
         )
         terms["delivered"] = 1.0 if delivered and not self._delivered else 0.0
         self._delivered = self._delivered or delivered
+        if self.carry_progress > 0.0:
+            to_tray = self._target_to_tray()
+            terms["carry_progress"] = self.carry_progress * (self._to_tray - to_tray)
+            self._to_tray = to_tray
         return terms
 
     def _terminated(self) -> bool:
