@@ -93,8 +93,9 @@ def test_push_pick_carry_progress_sums_to_the_distance_the_target_came_closer():
 
     from mp_gym.errors import ParameterError
 
-    with pytest.raises(ParameterError, match="carry_progress"):
-        gym.make("PushPick-Melfa-v0", carry_progress=-1.0)
+    for bad in (-1.0, float("nan"), "fast"):
+        with pytest.raises(ParameterError, match="carry_progress"):
+            gym.make("PushPick-Melfa-v0", carry_progress=bad)
     env = gym.make("PushPick-Melfa-v0", carry_progress=2.0)
     obs, info = env.reset(seed=0)
     start = env.unwrapped._target_to_tray()

@@ -332,11 +332,14 @@ class PushPickEnv(PrimitiveEnv):
     ) -> None:
         self.target, self.blocker = _check_objects([target, blocker])
         self.clear_distance = float(clear_distance)
-        if not (np.isfinite(carry_progress) and carry_progress >= 0.0):
+        try:
+            self.carry_progress = float(carry_progress)
+        except (TypeError, ValueError):
+            self.carry_progress = float("nan")
+        if not (np.isfinite(self.carry_progress) and self.carry_progress >= 0.0):
             raise ParameterError(
                 f"carry_progress = {carry_progress!r}: expected reward per metre >= 0 (0: off)"
             )
-        self.carry_progress = float(carry_progress)
         self._to_tray = 0.0
         self.approach_error = tuple(approach_error) if approach_error else None
         self.approach_height = float(approach_height)
