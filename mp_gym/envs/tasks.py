@@ -307,7 +307,8 @@ class PushPickEnv(PrimitiveEnv):
     ``carry_progress`` is potential-based shaping (Ng et al. 1999, the potential -k times that
     distance): over an episode its terms sum to k times the distance the target came closer,
     whatever the path, so it cannot be farmed and leaves the best policies the best. Off by
-    default; for learners (``baselines/train.py --env-kwargs``).
+    default; for learners (``baselines/train.py --env-kwargs``). Not shown to help yet: a
+    30-minute pilot from scratch learnt no delivery with it or without (``baselines/README.md``).
     """
 
     _episode_state = (
