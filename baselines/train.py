@@ -400,6 +400,8 @@ def callbacks(out: Path, total: int, n_envs: int, checkpoint_every: int, max_wal
         def _on_step(self) -> bool:
             if self.stopped_early:  # the first step of the rollout after the wall budget
                 return False
+            if SIGTERM_DURING_LEARNING["received"]:
+                return False
             for info in self.locals.get("infos", []):
                 ep = info.get("episode")
                 if ep is None:
@@ -495,13 +497,22 @@ def parse_args(argv=None):
     return args
 
 
+#: Set by SIGTERM while PPO learns: the training callback stops at the next env step, so that
+#: no pipe to a SubprocVecEnv worker is left half-written.
+SIGTERM_DURING_LEARNING = {"armed": False, "received": False}
+
+
 def stop_on_sigterm() -> None:
-    """Make SIGTERM (``kill``, a scheduler's time limit) unwind the run as Ctrl-C does, so that
-    its ``finally`` saves the model and closes the SubprocVecEnv workers: killed outright, the
-    process would leave its workers running with no parent."""
+    """Make SIGTERM (``kill``, a scheduler's time limit) end the run as Ctrl-C does: the model
+    learnt so far saved and the workers closed (killed outright, it saved nothing and left the
+    planner demonstrations' workers running with no parent). While PPO learns it stops at the
+    next env step, else at once; the exit status is 143 either way."""
 
     def handler(signum, frame):
-        raise SystemExit(128 + signum)
+        if SIGTERM_DURING_LEARNING["armed"]:
+            SIGTERM_DURING_LEARNING["received"] = True
+        else:
+            raise SystemExit(128 + signum)
 
     signal.signal(signal.SIGTERM, handler)
 
@@ -551,8 +562,10 @@ def train_on(args, venv, env_kwargs: dict) -> dict:
     progress, cbs = callbacks(out, args.timesteps, args.n_envs, args.checkpoint_every, budget)
     t_rl = time.time()
     try:
+        SIGTERM_DURING_LEARNING["armed"] = True
         model.learn(total_timesteps=args.timesteps, callback=cbs)
     finally:
+        SIGTERM_DURING_LEARNING["armed"] = False
         wall, rl_wall = time.time() - t0, time.time() - t_rl
         model.save(out / "model.zip")
         venv.save(str(out / "vecnormalize.pkl"))
@@ -584,3 +597,5 @@ def train_on(args, venv, env_kwargs: dict) -> dict:
 if __name__ == "__main__":
     stop_on_sigterm()
     main()
+    if SIGTERM_DURING_LEARNING["received"]:
+        sys.exit(128 + signal.SIGTERM)

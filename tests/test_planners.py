@@ -65,7 +65,8 @@ def test_vision_box_planner_slides_a_slab_off_the_wall_then_grasps_it(speaker_at
 
 @pytest.mark.parametrize("robot", ["Tombatossals", "Melfa"])
 def test_push_pick_planner_pushes_the_blocker_away_then_delivers_the_target(robot):
-    """From the perceived cluster only. 30 / 30 on each robot over seeds 10000-10029."""
+    """From the perceived cluster only. 50 / 50 on each robot over seeds 10000-10049
+    (``baselines/evaluate.py --env PushPick-<Robot>-v0 --policies scripted``)."""
     from planners import PushPickPlanner
 
     env = gym.make(f"PushPick-{robot}-v0")

@@ -206,12 +206,16 @@ def descendants(pid: int) -> set[int]:
 def pool_workers(pid: int) -> set[int]:
     """The processes ``pid`` spawned itself (the demonstrations' pool; the SubprocVecEnv's
     workers are the forkserver's children)."""
-    return {
-        child
-        for child in descendants(pid)
-        if b"spawn_main" in Path(f"/proc/{child}/cmdline").read_bytes()
-        and Path(f"/proc/{child}/stat").read_text().rsplit(")", 1)[1].split()[1] == str(pid)
-    }
+    found = set()
+    for child in descendants(pid):
+        try:  # a process may end between the listing and the read
+            cmdline = Path(f"/proc/{child}/cmdline").read_bytes()
+            parent = Path(f"/proc/{child}/stat").read_text().rsplit(")", 1)[1].split()[1]
+        except OSError:
+            continue
+        if b"spawn_main" in cmdline and parent == str(pid):
+            found.add(child)
+    return found
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")

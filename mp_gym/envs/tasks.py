@@ -288,8 +288,8 @@ class PushPickEnv(PrimitiveEnv):
     around the target; push the blocker away, then pick the target and place it in the tray.
 
     The paper's robots were "given estimates of the pose of the objects". Here they come from the
-    depth cloud, as GraspRobustness's do (:func:`mp_gym.perception.estimate_top_grasp`, the tray
-    left out): 8 mm apart, target and blocker are one cluster, so the estimate is that cluster's
+    depth cloud, as GraspRobustness's do (:func:`mp_gym.perception.clusters`, the tray left out,
+    3 cm cells): 8 mm apart, target and blocker are one cluster, so the estimate is that cluster's
     top grasp (:func:`mp_gym.perception.top_grasp`: above its centroid, the hand across its
     narrow side) and its x-y bounds, the target at its +y end and the blocker at its -y end. It
     is in ``info["approach"]`` and at the end of the observation (position 3, direction 3, yaw 1,
