@@ -4,6 +4,8 @@ Each check reads the physics (object poses) or the trace, never a flag the contr
 itself: a grasp that "succeeded" but left the object on the table fails here.
 """
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -120,6 +122,34 @@ def test_place_stops_on_contact_with_the_table(robot):
     assert trace.outcome == "success", [(s.state, s.event, s.detail) for s in trace.steps]
     assert trace.steps[-1].type == "place"
     assert z == pytest.approx(0.06, abs=0.01)  # standing on the table, still in the hand
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_a_place_descends_fast_to_near_its_target_then_at_eq_4s_constant_speed(robot):
+    """A place runs at the approach speed down to ``slow_margin`` above the target's height,
+    at the descent speed below it, until the contact ends it (the tcp's speed per tick, any
+    trajectory; Melfa senses the contact from its servo efforts)."""
+    from mp_gym.controllers.motion import Place
+
+    samples = []  # (tcp z, the place controller) per control tick of its descent
+
+    def on_tick(context, state):
+        controller = context.controller
+        if isinstance(controller, Place) and controller.phase == "descend":
+            z = float(controller.robot.arm.tcp_pose()[0][2])
+            samples.append((z, controller))
+
+    trace = run_asm(load_asm(PLACE), robot, seed=0, on_tick=on_tick)
+    assert trace.outcome == "success", [(s.state, s.event, s.detail) for s in trace.steps]
+    place = samples[-1][1]
+    period = place.robot.control_period
+    speeds = [(a[0], (a[0] - b[0]) / period) for a, b in itertools.pairwise(samples)]
+    target_z = place._slow_from - place.slow_margin
+    high = [v for z, v in speeds if z > place._slow_from + 0.02]
+    low = [v for z, v in speeds if z < place._slow_from - 0.01]
+    assert high and low, (target_z, [round(z, 3) for z, _ in speeds])
+    assert max(high) > 0.8 * place.approach_speed > 1.5 * place.descent_speed
+    assert max(low) < 1.25 * place.descent_speed
 
 
 def test_same_pick_and_place_file_succeeds_on_both_robots():

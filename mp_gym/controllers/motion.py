@@ -181,6 +181,9 @@ class Transport(Controller):
 class Place(Transport):
     """Eq. 4: over the target, then v = -z (world, constant speed) while ||F|| < F_t.
 
+    The target's height is where the support is expected: the descent runs at ``approach_speed``
+    down to ``slow_margin`` above it, then at Eq. 4's constant ``descent_speed``, sensing for
+    contact all the way (a support met higher up stops it as well, at the faster speed).
     Contact is read from the wrist F/T where the robot has one, otherwise from the arm's
     proprioception (the descent is blocked). Going more than ``max_extra`` below the expected
     height without contact is a fault.
@@ -195,6 +198,8 @@ class Place(Transport):
         movement=Movement.GUARDED,
         *,
         descent_speed=0.04,
+        approach_speed=0.10,
+        slow_margin=0.04,
         max_extra=0.10,
         force_threshold=None,
         **kwargs,
@@ -202,14 +207,19 @@ class Place(Transport):
         super().__init__(robot, waypoints, movement, force_threshold=None, **kwargs)
         self.contact_force = force_threshold or 5.0
         self.descent_speed = descent_speed
+        self.approach_speed = max(approach_speed, descent_speed)
+        self.slow_margin = slow_margin
         self.max_extra = max_extra
         self._floor = 0.0
+        self._slow_from = 0.0
+        self._speed_now = descent_speed
         self._down = np.array([0.0, 0.0, -1.0])
 
     def start(self) -> None:
         target = self.waypoints[-1]
         pos, _ = self.robot.arm.tcp_pose()
         self._floor = float(target[2]) - self.max_extra
+        self._slow_from = float(target[2]) + self.slow_margin
         # Go over the target at the present height (or the target's, if higher), then descend.
         self.waypoints = [np.array([target[0], target[1], max(pos[2], target[2])])]
         super().start()
@@ -228,10 +238,12 @@ class Place(Transport):
         if self._touched():
             self._stop_on_support()
             return
-        if self.robot.arm.tcp_pose()[0][2] < self._floor:
+        z = self.robot.arm.tcp_pose()[0][2]
+        if z < self._floor:
             self.give_up("no contact with a support below the place position")
             return
-        self.move_along(self._down, self.descent_speed)
+        self._speed_now = self.approach_speed if z > self._slow_from else self.descent_speed
+        self.move_along(self._down, self._speed_now)
 
     # -- how the descent senses the support (Melfa's place reads it otherwise) ----------------
 
@@ -244,7 +256,7 @@ class Place(Transport):
         """Whether the descent has met the support: the wrist force, else the arm blocked."""
         if self.force.available:
             return self.force.force() >= self.contact_force
-        return self.block.blocked(self.descent_speed)
+        return self.block.blocked(self._speed_now)
 
     def _stop_on_support(self) -> None:
         self.finish()
@@ -283,7 +295,7 @@ class ProprioPlace(Place):
         if self._ticks * self.robot.control_period > self.ignore_time:
             push = float(np.dot(self.effort.force(), -self._down))
             self._over = self._over + 1 if push >= self.contact_force else 0
-            return self._over >= 2 or self.block.blocked(self.descent_speed)
+            return self._over >= 2 or self.block.blocked(self._speed_now)
         return False
 
     def _stop_on_support(self) -> None:
