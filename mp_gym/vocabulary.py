@@ -260,7 +260,10 @@ PRIMITIVES: MappingProxyType[Primitive, PrimitiveSpec] = MappingProxyType(
         Primitive.PLACE: PrimitiveSpec(
             Primitive.PLACE,
             "put the held object down until contact (Eq. 4)",
-            _motion("where to put the object down (the descent starts above it)"),
+            _motion(
+                "where to put the object down: its height is where the support is expected (the "
+                "descent starts above it and slows to its constant speed 4 cm above that height)"
+            ),
         ),
         Primitive.PUSH: PrimitiveSpec(
             Primitive.PUSH,
