@@ -106,10 +106,11 @@ class TaskOutcome(gym.Wrapper):
 OBSERVATION_MODE = "blind"
 
 
-#: Where an action's pose is expressed: ``workspace`` (the env's own Dict action) or
+#: Where an action's pose is expressed: ``workspace`` (the env's own Dict action),
 #: ``estimate`` (relative to the task's perception estimate of the approach,
-#: :class:`mp_gym.wrappers.EstimateRelativeAction`; GraspRobustness).
-ACTION_FRAMES = ("workspace", "estimate")
+#: :class:`mp_gym.wrappers.EstimateRelativeAction`; GraspRobustness, PushPick) or
+#: ``estimate_tray`` (so, but transport and place relative to the tray; PushPick).
+ACTION_FRAMES = ("workspace", "estimate", "estimate_tray")
 
 
 def task_env(env_id: str, action_frame: str = "workspace", **kwargs) -> gym.Env:
@@ -126,6 +127,8 @@ def task_env(env_id: str, action_frame: str = "workspace", **kwargs) -> gym.Env:
         env = VisionProposal(env)
     if action_frame == "estimate":
         env = EstimateRelativeAction(env)
+    elif action_frame == "estimate_tray":
+        env = EstimateRelativeAction(env, carry_origin="tray")
     return TaskOutcome(env)
 
 
@@ -487,7 +490,8 @@ def parse_args(argv=None):
         choices=ACTION_FRAMES,
         default="workspace",
         help="estimate: the action's pose relative to the task's perception estimate "
-        "(mp_gym.wrappers.EstimateRelativeAction; GraspRobustness)",
+        "(mp_gym.wrappers.EstimateRelativeAction; GraspRobustness, PushPick); estimate_tray: "
+        "so, but transport and place relative to the tray (PushPick)",
     )
     args = p.parse_args(argv)
     if args.bc_episodes > 0 and args.algo != "hybrid_ppo":

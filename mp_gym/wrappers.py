@@ -27,11 +27,12 @@ from mp_gym.envs.spaces import (
     to_normalised,
     yaw_to_normalised,
 )
-from mp_gym.errors import ParameterError
+from mp_gym.errors import ParameterError, choices
 from mp_gym.geometry import env_yaw_deg
 from mp_gym.perception import point_cloud
 from mp_gym.seeding import stream
 from mp_gym.strategies import VIEW_POSE, Outcome, Vision, grasped_by, lifted_by
+from mp_gym.vocabulary import Primitive
 
 
 class FlattenPrimitiveAction(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
@@ -139,15 +140,30 @@ class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
     clipped to [-1, 1]. The action space is the same Dict: a learner whose initial Gaussian is
     centred on 0 starts where perception points, not at the workspace's centre. The estimate is
     the one the observation carries (``approach_*``), read at reset and kept for the episode.
+
+    ``carry_origin="tray"``: the primitives that move a held object (transport, place) take
+    their x-y relative to the tray's centre instead (``info["tray"]``, a fixture the cell knows:
+    PushPick), z still relative to the estimate's; the others keep the estimate. PushPick's tray
+    lies 23-25 cm from its objects, beyond what a Gaussian of a few cm about the estimate reaches.
     """
 
-    def __init__(self, env: gym.Env, reach: float = 0.2) -> None:
-        gym.utils.RecordConstructorArgs.__init__(self, reach=reach)
+    CARRY_ORIGINS: ClassVar[tuple[str, ...]] = ("estimate", "tray")
+    #: the primitives whose position the carry origin moves
+    CARRIES: ClassVar[frozenset[int]] = frozenset(
+        PRIMITIVE_LIST.index(p) for p in (Primitive.TRANSPORT, Primitive.PLACE)
+    )
+
+    def __init__(self, env: gym.Env, reach: float = 0.2, carry_origin: str = "estimate") -> None:
+        gym.utils.RecordConstructorArgs.__init__(self, reach=reach, carry_origin=carry_origin)
         gym.Wrapper.__init__(self, env)
         if not (np.isfinite(reach) and reach > 0.0):
             raise ParameterError(f"EstimateRelativeAction reach = {reach!r}: expected metres > 0")
+        if carry_origin not in self.CARRY_ORIGINS:
+            raise ParameterError(choices(carry_origin, self.CARRY_ORIGINS, "carry origin"))
         self.reach = float(reach)
+        self.carry_origin = carry_origin
         self._origin: tuple[np.ndarray, float, np.ndarray] | None = None
+        self._carry: np.ndarray | None = None  # the carries' position origin
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
@@ -163,10 +179,27 @@ class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
             float(yaw_to_normalised(float(approach.get("yaw", 0.0)))),
             tilt_to_normalised(approach["direction"]),
         )
+        self._carry = self._origin[0]
+        if self.carry_origin == "tray":
+            tray = info.get("tray")
+            if tray is None:
+                raise ParameterError(
+                    "EstimateRelativeAction(carry_origin='tray') needs the tray's position "
+                    f"(info['tray']); {self.env.spec.id if self.env.spec else self.env} gives "
+                    "none: use it on a PushPick-* env, or carry_origin='estimate'"
+                )
+            self._carry = self._origin[0].copy()
+            self._carry[:2] = np.asarray(tray["position"], dtype=float)[:2]
         return obs, info
 
     def step(self, action):
         return self.env.step(self.absolute(action))
+
+    def _carries(self, primitive) -> bool:
+        try:
+            return int(np.asarray(primitive).item()) in self.CARRIES
+        except (TypeError, ValueError):  # not one index: the env's own check names it
+            return False
 
     def absolute(self, action):
         """The workspace Dict action of a relative one (what the env is stepped with)."""
@@ -177,6 +210,8 @@ class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
         position, yaw, tilt = self._origin
         space = self.action_space
         out = dict(action)
+        if self._carry is not None and self._carries(action.get("primitive")):
+            position = self._carry
         out["position"] = to_normalised(
             position + self.reach * box_entry(action, "position", (3,), space)
         )

@@ -140,6 +140,9 @@ def test_push_pick_sees_target_and_blocker_as_one_cluster_and_observes_its_bound
         np.testing.assert_allclose(obs[-4:], bounds, atol=1e-6)
         np.testing.assert_allclose(obs[-11:-8], info["approach"]["position"], atol=1e-6)
         assert len(obs) == u.observation_space.shape[0]
+        tray = info["tray"]["position"]  # the fixture's centre, the carry origin of a learner
+        assert u.world.tray.contains((tray[0], tray[1], 0.0), xy_only=True)
+        assert all(isinstance(v, float) for v in tray)
     names = [e.name for e in u.observation_entries()]
     assert not any(n.startswith("object.") for n in names), names
     env.close()

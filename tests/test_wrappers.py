@@ -151,6 +151,28 @@ def test_the_estimate_relative_action_is_zero_at_the_estimate():
     assert env.unwrapped.actions[-1]["primitive"] == 1
 
 
+def test_the_tray_carry_origin_moves_transport_and_place_only():
+    from mp_gym.envs.spaces import PRIMITIVE_LIST, to_world
+    from mp_gym.vocabulary import Primitive
+    from mp_gym.wrappers import EstimateRelativeAction
+
+    class TrayEnv(_ApproachEnv):
+        def reset(self, *, seed=None, options=None):
+            obs, info = super().reset(seed=seed)
+            return obs, {**info, "tray": {"position": [0.0, 0.16, 0.004]}}
+
+    env = EstimateRelativeAction(TrayEnv(), reach=0.2, carry_origin="tray")
+    env.reset(seed=0)
+    sent = {}
+    for p in Primitive:
+        env.step({"primitive": PRIMITIVE_LIST.index(p), "position": [0.5, 0.0, 0.0]})
+        sent[p] = to_world(env.unwrapped.actions[-1]["position"])
+    for p in (Primitive.TRANSPORT, Primitive.PLACE):  # x-y about the tray, z the estimate's
+        np.testing.assert_allclose(sent[p], [0.1, 0.16, 0.2], atol=1e-6)
+    for p in (Primitive.MOVE, Primitive.GRASP, Primitive.PUSH, Primitive.SLIDE):
+        np.testing.assert_allclose(sent[p], [0.15, -0.02, 0.2], atol=1e-6)
+
+
 def test_the_estimate_relative_action_refuses_what_it_cannot_place():
     from mp_gym.errors import ParameterError
     from mp_gym.wrappers import EstimateRelativeAction
@@ -170,3 +192,7 @@ def test_the_estimate_relative_action_refuses_what_it_cannot_place():
 
     with pytest.raises(ParameterError, match="GraspRobustness"):
         EstimateRelativeAction(NoEstimate()).reset(seed=0)
+    with pytest.raises(ParameterError, match="carry origin"):
+        EstimateRelativeAction(_ApproachEnv(), carry_origin="box")
+    with pytest.raises(ParameterError, match="PushPick"):
+        EstimateRelativeAction(_ApproachEnv(), carry_origin="tray").reset(seed=0)

@@ -293,7 +293,9 @@ class PushPickEnv(PrimitiveEnv):
     top grasp (:func:`mp_gym.perception.top_grasp`: above its centroid, the hand across its
     narrow side) and its x-y bounds, the target at its +y end and the blocker at its -y end. It
     is in ``info["approach"]`` and at the end of the observation (position 3, direction 3, yaw 1,
-    bounds 4); ``approach_error`` perturbs the approach as GraspRobustness's.
+    bounds 4); ``approach_error`` perturbs the approach as GraspRobustness's. ``info["tray"]``
+    gives the tray's inner centre and floor height, a fixture the cell knows (for
+    ``EstimateRelativeAction(carry_origin="tray")``).
 
     ==========  ============================================================================
     reward      +0.5 once the blocker is at least ``clear_distance`` from the target;
@@ -445,8 +447,17 @@ class PushPickEnv(PrimitiveEnv):
         return self._delivered
 
     def _task_info(self) -> dict[str, Any]:
+        tray = self.world.tray
         return {
             "approach": _approach_info(self.approach),
+            # a fixture the cell knows (not perceived): its inner area's centre and floor height
+            "tray": {
+                "position": [
+                    float(0.5 * (tray.lower[0] + tray.upper[0])),
+                    float(0.5 * (tray.lower[1] + tray.upper[1])),
+                    float(tray.lower[2]),
+                ]
+            },
             "cleared": self._cleared,
             "is_success": self._delivered,
         }
