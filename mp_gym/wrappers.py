@@ -32,7 +32,6 @@ from mp_gym.geometry import env_yaw_deg
 from mp_gym.perception import point_cloud
 from mp_gym.seeding import stream
 from mp_gym.strategies import VIEW_POSE, Outcome, Vision, grasped_by, lifted_by
-from mp_gym.vocabulary import Primitive
 
 
 class FlattenPrimitiveAction(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
@@ -150,7 +149,7 @@ class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
     CARRY_ORIGINS: ClassVar[tuple[str, ...]] = ("estimate", "tray")
     #: the primitives whose position the carry origin moves
     CARRIES: ClassVar[frozenset[int]] = frozenset(
-        PRIMITIVE_LIST.index(p) for p in (Primitive.TRANSPORT, Primitive.PLACE)
+        i for i, p in enumerate(PRIMITIVE_LIST) if p.value in ("transport", "place")
     )
 
     def __init__(self, env: gym.Env, reach: float = 0.2, carry_origin: str = "estimate") -> None:
