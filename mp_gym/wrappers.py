@@ -162,7 +162,7 @@ class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self.reach = float(reach)
         self.carry_origin = carry_origin
         self._origin: tuple[np.ndarray, float, np.ndarray] | None = None
-        self._carry: np.ndarray | None = None  # the carries' position origin
+        self._carry: np.ndarray | None = None  # the carries' position origin (tray only)
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
@@ -178,7 +178,7 @@ class EstimateRelativeAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
             float(yaw_to_normalised(float(approach.get("yaw", 0.0)))),
             tilt_to_normalised(approach["direction"]),
         )
-        self._carry = self._origin[0]
+        self._carry = None
         if self.carry_origin == "tray":
             tray = info.get("tray")
             if tray is None:
