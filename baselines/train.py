@@ -20,7 +20,9 @@ are left as the env gives them). ``--n-envs K`` > 1 runs the envs in SubprocVecE
 Writes to ``--out``: ``model.zip``, ``vecnormalize.pkl``, ``checkpoints/``, ``episodes.csv`` (one
 row per finished training episode: timesteps, success, return, length, removed) and ``run.json``
 (the settings, the timesteps done, the wall time). ``--max-wall-s`` stops training early, at the
-end of a rollout, so a run fits a wall-time budget on a shared machine (run.json says so).
+last rollout's end from which one more rollout and update would not fit (the time between the
+last two rollout ends), so a run stays within a wall-time budget on a shared machine (run.json
+says so).
 
 ``--bc-episodes N`` (hybrid_ppo) warm-starts the policy from the scripted planner
 (:func:`planners.planner_for`): N planner episodes are recorded through the same wrappers (split
@@ -386,7 +388,7 @@ def callbacks(out: Path, total: int, n_envs: int, checkpoint_every: int, max_wal
         """A progress bar (tqdm; a text line without it), the episode log and the wall budget."""
 
         def _on_training_start(self) -> None:
-            self.t0 = time.time()
+            self.t0 = self.rollout_end = time.time()
             self.stopped_early = False
             self.file = open(out / "episodes.csv", "w", newline="")  # noqa: SIM115
             self.writer = csv.writer(self.file)
@@ -433,7 +435,14 @@ def callbacks(out: Path, total: int, n_envs: int, checkpoint_every: int, max_wal
 
         def _on_rollout_end(self) -> None:
             self.file.flush()
-            if max_wall_s is not None and time.time() - self.t0 > max_wall_s:
+            if max_wall_s is None:
+                return
+            now = time.time()
+            span = now - self.rollout_end  # the last update and this rollout: one more's cost
+            self.rollout_end = now
+            # stop where one more would end past the budget: training stays within it (stopping
+            # only once past it overran a 60-minute budget by a rollout, 21 s)
+            if now - self.t0 + span > max_wall_s:
                 self.stopped_early = True
 
         def _on_training_end(self) -> None:
