@@ -20,9 +20,9 @@ are left as the env gives them). ``--n-envs K`` > 1 runs the envs in SubprocVecE
 Writes to ``--out``: ``model.zip``, ``vecnormalize.pkl``, ``checkpoints/``, ``episodes.csv`` (one
 row per finished training episode: timesteps, success, return, length, removed) and ``run.json``
 (the settings, the timesteps done, the wall time). ``--max-wall-s`` stops training early, at the
-last rollout's end from which one more rollout and update would not fit (the time between the
-last two rollout ends), so a run stays within a wall-time budget on a shared machine (run.json
-says so).
+first rollout end after which one more rollout and its update would not fit (their cost taken as
+the time between the last two rollout ends), so a run stays within a wall-time budget on a
+shared machine (run.json says so).
 
 ``--bc-episodes N`` (hybrid_ppo) warm-starts the policy from the scripted planner
 (:func:`planners.planner_for`): N planner episodes are recorded through the same wrappers (split
