@@ -451,13 +451,7 @@ class PushPickEnv(PrimitiveEnv):
         return {
             "approach": _approach_info(self.approach),
             # a fixture the cell knows (not perceived): its inner area's centre and floor height
-            "tray": {
-                "position": [
-                    float(0.5 * (tray.lower[0] + tray.upper[0])),
-                    float(0.5 * (tray.lower[1] + tray.upper[1])),
-                    float(tray.lower[2]),
-                ]
-            },
+            "tray": {"position": [*map(float, tray.centre[:2]), float(tray.lower[2])]},
             "cleared": self._cleared,
             "is_success": self._delivered,
         }
