@@ -317,9 +317,9 @@ def plot(run_dirs: list[Path], png: Path, results: Path | None) -> None:
 def merge(results: Path, entry: dict) -> None:
     data = json.loads(results.read_text()) if results.exists() else {"runs": []}
 
-    def key(r):  # cloned from the planner, or on another env setup: another run
+    def key(r):  # cloned from the planner, on another env setup or env count: another run
         setup = json.dumps(r.get("env_kwargs"), sort_keys=True)
-        return (r["env"], r["algo"], r["seed"], bool(r.get("cloned")), setup)
+        return (r["env"], r["algo"], r["seed"], bool(r.get("cloned")), setup, r.get("n_envs"))
 
     data["runs"] = [r for r in data["runs"] if key(r) != key(entry)]
     data["runs"].append(entry)

@@ -114,8 +114,9 @@ def test_learning_results_keep_runs_of_other_env_setups_apart(tmp_path):
     evaluate.merge(results, {**run, "env_kwargs": blind, "eval": 1})
     evaluate.merge(results, {**run, "env_kwargs": {**blind, "action_frame": "estimate"}})
     evaluate.merge(results, {**run, "env_kwargs": blind, "eval": 2})  # replaces the first
+    evaluate.merge(results, {**run, "env_kwargs": blind, "n_envs": 2, "eval": 3})  # 2 processes
     runs = json.loads(results.read_text())["runs"]
-    assert len(runs) == 2 and {r.get("eval") for r in runs} == {2, None}
+    assert len(runs) == 3 and {r.get("eval") for r in runs} == {2, 3, None}
 
 
 def test_every_task_env_senses_no_object_pose_unless_asked():
