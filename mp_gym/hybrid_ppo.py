@@ -39,7 +39,7 @@ swaps two things:
 The action mask reaches the policy through the observation (:class:`ActionMaskObservation`:
 ``{"observation": obs, "action_mask": mask}``), so it is stored with each sample in SB3's
 DictRolloutBuffer and applied identically when acting and when the PPO loss re-evaluates the
-action (a mask that varied per state would be handled the same way). The features extractor
+action, a mask that varies per state included (``sensed_preconditions``). The features extractor
 reads only ``"observation"``; VecNormalize normalises only that key.
 """
 

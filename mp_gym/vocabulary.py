@@ -206,6 +206,9 @@ class PrimitiveSpec:
     primitive: Primitive
     doc: str
     params: tuple[ParamSpec, ...]
+    #: the hand the primitive is for (Table 1's "without / with object"): True, holding an
+    #: object; False, empty; None, either
+    holding: bool | None = None
 
     def param(self, name: str) -> ParamSpec:
         """The parameter called ``name``; a :class:`ParameterError` lists the valid ones."""
@@ -251,11 +254,13 @@ PRIMITIVES: MappingProxyType[Primitive, PrimitiveSpec] = MappingProxyType(
             Primitive.MOVE,
             "move the hand without an object",
             (*_motion("target waypoint(s) of the tool centre point"), _MOVE_HAND),
+            holding=False,
         ),
         Primitive.TRANSPORT: PrimitiveSpec(
             Primitive.TRANSPORT,
             "move the hand with a grasped object; obstacles of the environment are avoided",
             _motion("target waypoint(s) of the held object's grasp"),
+            holding=True,
         ),
         Primitive.PLACE: PrimitiveSpec(
             Primitive.PLACE,
@@ -264,11 +269,13 @@ PRIMITIVES: MappingProxyType[Primitive, PrimitiveSpec] = MappingProxyType(
                 "where to put the object down: its height is where the support is expected (the "
                 "descent starts above it and slows to its constant speed 4 cm above that height)"
             ),
+            holding=True,
         ),
         Primitive.PUSH: PrimitiveSpec(
             Primitive.PUSH,
             "push an object along the path with the closed hand",
             _motion("waypoint(s) of the pushing hand"),
+            holding=False,
         ),
         Primitive.SLIDE: PrimitiveSpec(
             Primitive.SLIDE,
@@ -303,6 +310,7 @@ PRIMITIVES: MappingProxyType[Primitive, PrimitiveSpec] = MappingProxyType(
                 ),
                 _timeout(),
             ),
+            holding=False,
         ),
         Primitive.GRASP: PrimitiveSpec(
             Primitive.GRASP,
@@ -327,6 +335,7 @@ PRIMITIVES: MappingProxyType[Primitive, PrimitiveSpec] = MappingProxyType(
                 ),
                 _timeout(),
             ),
+            holding=False,
         ),
         Primitive.RELEASE: PrimitiveSpec(
             Primitive.RELEASE,
@@ -351,6 +360,7 @@ PRIMITIVES: MappingProxyType[Primitive, PrimitiveSpec] = MappingProxyType(
                 ),
                 _timeout(),
             ),
+            holding=True,
         ),
     }
 )

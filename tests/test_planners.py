@@ -42,6 +42,37 @@ def test_grasp_planner_lifts_the_can():
     env.close()
 
 
+def test_sensed_preconditions_mask_follows_the_grasp_the_planner_makes():
+    """With sensed_preconditions the mask is the empty hand's primitives until the grasp
+    detector holds the can, then the holding hand's: transport, place, release."""
+    from planners import GraspPlanner
+
+    from mp_gym.vocabulary import Primitive
+
+    empty = [p in ("move", "push", "slide", "grasp") for p in Primitive]
+    holding = [p in ("transport", "place", "release") for p in Primitive]
+    env = gym.make("GraspRobustness-Tombatossals-v0", object="can", sensed_preconditions=True)
+    obs, info = env.reset(seed=0)
+    planner = GraspPlanner()
+    planner.reset(env, info)
+    entries = env.unwrapped.observation_entries()
+    names = [e.name for e in entries]
+    at = sum(e.size for e in entries[: names.index("grasp_stable")])
+    masks = [env.unwrapped.action_masks().tolist()]
+    for _ in range(3):  # move, grasp, transport up
+        obs, _, terminated, truncated, info = env.step(planner.act(env, obs, info))
+        stable = bool(obs[at])
+        masks.append(env.unwrapped.action_masks().tolist())
+        assert masks[-1] == (holding if stable else empty), info
+    assert masks[:2] == [empty, empty] and masks[2:] == [holding, holding], masks
+    assert info["is_success"]
+    # off by default; a non-bool is refused by name
+    assert gym.make("GraspRobustness-Tombatossals-v0").unwrapped.action_masks().all()
+    with pytest.raises(ValueError, match="sensed_preconditions"):
+        gym.make("GraspRobustness-Tombatossals-v0", sensed_preconditions="yes")
+    env.close()
+
+
 def test_vision_box_planner_slides_a_slab_off_the_wall_then_grasps_it(speaker_at_wall):
     """A speaker lying flat against the -y wall, no grasp fits beside it: the planner slides it
     off the wall (hook, slide primitive), looks again, and takes it out."""

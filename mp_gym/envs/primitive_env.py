@@ -29,7 +29,7 @@ from gymnasium import spaces
 from mp_gym import embodiments
 from mp_gym.asm.model import ASM, State, Transition
 from mp_gym.envs.spaces import action_state, decode_action, primitive_action_space
-from mp_gym.errors import MpGymError, UnknownNameError, choices
+from mp_gym.errors import MpGymError, ParameterError, UnknownNameError, choices
 from mp_gym.execution import Budget, run_fsm
 from mp_gym.robot.spec import CONTROL_PERIOD
 from mp_gym.robot.state import episode_state, restore_episode_state
@@ -37,7 +37,7 @@ from mp_gym.seeding import perturbation, seed_sequence, stream
 from mp_gym.session import make_session
 from mp_gym.translation import translate
 from mp_gym.video import headless
-from mp_gym.vocabulary import Event, Primitive
+from mp_gym.vocabulary import PRIMITIVES, Event, Primitive
 
 OBSERVATION_MODES = ("state", "blind", "depth")
 EVENTS = tuple(Event)
@@ -78,6 +78,11 @@ class PrimitiveEnv(gym.Env):
         control_period: seconds per controller tick (a multiple of the 2 ms physics step).
         grasp_controller: Tombatossals only: ``"robust"`` (Sec. 4.1) or ``"naive"`` (Sec. 5.1).
         primitive_cost: reward subtracted per primitive.
+        sensed_preconditions: :meth:`action_masks` also masks the primitives whose hand the
+            robot does not have (:attr:`mp_gym.vocabulary.PrimitiveSpec.holding`), as its grasp
+            detector senses it (the ``grasp_stable`` entry): holding, transport, place and
+            release; empty, move, push, slide and grasp. Off by default (a mask advises a
+            learner; the env runs any primitive it is given).
         width, height: rendered frame size; depth_shape: (H, W) of the depth observation.
     """
 
@@ -94,6 +99,7 @@ class PrimitiveEnv(gym.Env):
         control_period: float = CONTROL_PERIOD,
         grasp_controller: str = "robust",
         primitive_cost: float = 0.01,
+        sensed_preconditions: bool = False,
         width: int = 480,
         height: int = 360,
     ) -> None:
@@ -120,6 +126,7 @@ class PrimitiveEnv(gym.Env):
             control_period=control_period,
             grasp_controller=grasp_controller,
             primitive_cost=primitive_cost,
+            sensed_preconditions=sensed_preconditions,
             width=width,
             height=height,
         )
@@ -131,6 +138,11 @@ class PrimitiveEnv(gym.Env):
         self.observation_mode = observation_mode
         self.render_mode = render_mode
         self.primitive_cost = float(primitive_cost)
+        if not isinstance(sensed_preconditions, bool | np.bool_):
+            raise ParameterError(
+                f"sensed_preconditions = {sensed_preconditions!r}: expected True or False"
+            )
+        self.sensed_preconditions = bool(sensed_preconditions)
         self._width, self._height = width, height
         world = self._world()
         self.session = make_session(
@@ -336,8 +348,13 @@ class PrimitiveEnv(gym.Env):
         return self._get_obs(), info
 
     def action_masks(self) -> np.ndarray:
-        """Which primitives this embodiment can execute (sb3-contrib MaskablePPO)."""
-        return np.array([p in self._supported for p in Primitive], dtype=bool)
+        """Which primitives this embodiment can execute (sb3-contrib MaskablePPO); with
+        ``sensed_preconditions``, only those for the hand the grasp detector senses now."""
+        supported = np.array([p in self._supported for p in Primitive], dtype=bool)
+        if not self.sensed_preconditions:
+            return supported
+        holding = self.factory.detector.stable()
+        return supported & np.array([PRIMITIVES[p].holding in (None, holding) for p in Primitive])
 
     def _one_state_asm(self, state: State) -> ASM:
         # the events mean what they mean in any ASM: a detected grasp loss interrupts a motion;
