@@ -354,7 +354,9 @@ class PrimitiveEnv(gym.Env):
         if not self.sensed_preconditions:
             return supported
         holding = self.factory.detector.stable()
-        return supported & np.array([PRIMITIVES[p].holding in (None, holding) for p in Primitive])
+        fits = supported & np.array([PRIMITIVES[p].holding in (None, holding) for p in Primitive])
+        # an embodiment with none of the primitives for this hand keeps its own mask: never none
+        return fits if fits.any() else supported
 
     def _one_state_asm(self, state: State) -> ASM:
         # the events mean what they mean in any ASM: a detected grasp loss interrupts a motion;
