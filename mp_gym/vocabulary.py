@@ -207,8 +207,8 @@ class PrimitiveSpec:
     doc: str
     params: tuple[ParamSpec, ...]
     #: the hand the primitive is for (Table 1's "without / with object"): True, holding an
-    #: object; False, empty; None, either
-    holding: bool | None = None
+    #: object; False, empty
+    holding: bool
 
     def param(self, name: str) -> ParamSpec:
         """The parameter called ``name``; a :class:`ParameterError` lists the valid ones."""

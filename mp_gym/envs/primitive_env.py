@@ -354,7 +354,7 @@ class PrimitiveEnv(gym.Env):
         if not self.sensed_preconditions:
             return supported
         holding = self.factory.detector.stable()
-        fits = supported & np.array([PRIMITIVES[p].holding in (None, holding) for p in Primitive])
+        fits = supported & np.array([PRIMITIVES[p].holding == holding for p in Primitive])
         # an embodiment with none of the primitives for this hand keeps its own mask: never none
         return fits if fits.any() else supported
 
