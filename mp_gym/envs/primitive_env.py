@@ -41,6 +41,8 @@ from mp_gym.vocabulary import PRIMITIVES, Event, Primitive
 
 OBSERVATION_MODES = ("state", "blind", "depth")
 EVENTS = tuple(Event)
+#: per primitive (in ``Primitive`` order), whether it is for a hand holding an object
+HOLDING = np.array([PRIMITIVES[p].holding for p in Primitive], dtype=bool)
 
 
 @dataclass(frozen=True)
@@ -354,7 +356,7 @@ class PrimitiveEnv(gym.Env):
         if not self.sensed_preconditions:
             return supported
         holding = self.factory.detector.stable()
-        fits = supported & np.array([PRIMITIVES[p].holding == holding for p in Primitive])
+        fits = supported & (holding == HOLDING)
         # an embodiment with none of the primitives for this hand keeps its own mask: never none
         return fits if fits.any() else supported
 
