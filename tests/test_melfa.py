@@ -71,8 +71,8 @@ def test_counts_names_and_options(model: mujoco.MjModel) -> None:
     assert opt.timestep == pytest.approx(0.002)
     assert int(opt.integrator) == int(mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
     assert int(opt.cone) == int(mujoco.mjtCone.mjCONE_ELLIPTIC)
-    assert opt.impratio == pytest.approx(10.0)
-    assert opt.noslip_iterations == 4
+    assert opt.impratio == pytest.approx(50.0)
+    assert opt.noslip_iterations == 0
     lo = model.actuator("hand_act_jaws").ctrlrange[0]
     assert lo < model.joint("hand_jaw_left").range[0]  # closed target past the closed stop
     assert model.actuator("hand_act_jaws").forcerange[1] == pytest.approx(200.0)

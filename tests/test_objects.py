@@ -26,8 +26,7 @@ MASSES = {
 
 TABLE = """
 <mujoco model="table only">
-  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10"
-          noslip_iterations="4"/>
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="50"/>
   <worldbody>
     <geom name="table" type="box" size="0.6 0.45 0.02" pos="0 0 -0.02" condim="3"
           friction="0.5 0.005 0.0001"/>

@@ -312,8 +312,7 @@ def test_tactile_without_contact_has_no_centroid():
 
 JAW_XML = """
 <mujoco>
-  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10"
-          noslip_iterations="4"/>
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="50"/>
   <worldbody>
     <geom name="table" type="box" size="0.3 0.3 0.02" pos="0 0 -0.02"/>
     <body name="base" pos="0 0 0.3">

@@ -35,6 +35,10 @@ from mp_gym.seeding import stream
 
 #: Friction loss (N m) of a locked joint's brake: far above every arm actuator's force range.
 BRAKE_TORQUE = 1e4
+#: Viscous damping (N m s / rad) of a locked joint's brake. MuJoCo's friction loss is a soft
+#: constraint that lets a share of the load through as creep (without noslip 0.3 rad in one
+#: move against Melfa's servo); this damping, integrated implicitly, holds the creep under 1 mrad.
+BRAKE_DAMPING = 1e6
 #: The actuator group a dead actuator is moved to (disabled through ``opt.disableactuator``).
 DEAD_GROUP = 30
 #: Force (N) on a finger that counts as holding, for ``when="holding"``.
@@ -270,6 +274,7 @@ class FaultInjector:
             jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, fault.joint)
             dof = int(model.jnt_dofadr[jid])
             self._save("dof_frictionloss", dof)[dof] = BRAKE_TORQUE
+            self._save("dof_damping", dof)[dof] = BRAKE_DAMPING
         elif isinstance(fault, WeakActuator):
             a = self._actuator_id(fault.actuator)
             self._save("actuator_gainprm", a)[a, :3] *= fault.scale
@@ -307,6 +312,7 @@ class FaultInjector:
         if isinstance(fault, LockedJoint):
             jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, fault.joint)
             self._restore("dof_frictionloss", int(model.jnt_dofadr[jid]))
+            self._restore("dof_damping", int(model.jnt_dofadr[jid]))
         elif isinstance(fault, WeakActuator):
             a = self._actuator_id(fault.actuator)
             for name in ("actuator_gainprm", "actuator_biasprm", "actuator_forcerange"):

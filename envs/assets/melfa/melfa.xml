@@ -5,7 +5,7 @@
 -->
 <mujoco model="melfa">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" noslip_iterations="4"/>
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="50"/>
 
   <default>
     <default class="melfa">
