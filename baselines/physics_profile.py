@@ -1,0 +1,127 @@
+"""Where a contact-rich step's physics time goes, and what a physics option would change.
+
+Runs the first attempts of one box-emptying run (``mp-gym experiment box-empty``'s run 0 of
+seed 0), keeps a snapshot of the physics state every 50 control ticks, then steps the same
+snapshots (20 physics steps each, one control tick) under each variant of ``--variants``,
+interleaved over ``--repeats`` rounds so that a load change on a shared machine hits them alike,
+and prints the median microseconds per ``mj_step``, MuJoCo's own timers (collision, constraint
+solver, noslip's projection) and the mean number of contacts::
+
+    python baselines/physics_profile.py
+    python baselines/physics_profile.py --variants "impratio=10,noslip_iterations=4" "impratio=50"
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import mujoco
+import numpy as np
+
+from mp_gym.experiments import box_empty
+from mp_gym.robot import robot as robot_module
+from mp_gym.strategies import empty_box
+
+SNAPSHOT_EVERY = 50  # control ticks
+STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+TIMERS = ("POS_COLLISION", "POS_MAKE", "POS_PROJECT", "CONSTRAINT")
+
+
+def snapshots(strategy: str, attempts: int, limit: int = 300) -> tuple[mujoco.MjModel, list]:
+    """The model and up to ``limit`` physics states of a box-emptying run's first attempts."""
+    states: list[np.ndarray] = []
+    ticks = 0
+    step = robot_module.Robot.step
+
+    def keeping(self, n_physics_steps=None):
+        nonlocal ticks
+        ticks += 1
+        if ticks % SNAPSHOT_EVERY == 0 and len(states) < limit:
+            state = np.empty(mujoco.mj_stateSize(self.model, STATE))
+            mujoco.mj_getState(self.model, self.data, state, STATE)
+            states.append(state)
+        return step(self, n_physics_steps)
+
+    spec = next(
+        s for s in box_empty.trial_specs(1, 0) if s["strategy"] == strategy and s["run"] == 0
+    )
+    env, chosen, _ = box_empty.trial_setup(spec)
+    robot_module.Robot.step = keeping
+    try:
+        empty_box(env, chosen, max_attempts=attempts, max_primitives=2000)
+    finally:
+        robot_module.Robot.step = step
+    return env.unwrapped.model, states
+
+
+def parse_variant(text: str) -> dict[str, float]:
+    """``"impratio=50,noslip_iterations=0"`` as ``{"impratio": 50.0, ...}`` (``model.opt``
+    fields); ``""`` is the model as it is."""
+    out = {}
+    for part in filter(None, (p.strip() for p in text.split(","))):
+        name, _, value = part.partition("=")
+        out[name.strip()] = float(value)
+    return out
+
+
+def step_all(model: mujoco.MjModel, states: list, steps: int = 20) -> tuple[float, dict, float]:
+    """Microseconds per ``mj_step`` over ``states``, the timers (us per step), mean contacts."""
+    data = mujoco.MjData(model)
+    wall, contacts = 0.0, 0
+    timers = dict.fromkeys(TIMERS, 0.0)
+    for state in states:
+        mujoco.mj_setState(model, data, state, STATE)
+        mujoco.mj_forward(model, data)
+        for timer in data.timer:
+            timer.duration, timer.number = 0.0, 0
+        t0 = time.perf_counter()
+        mujoco.mj_step(model, data, steps)
+        wall += time.perf_counter() - t0
+        contacts += data.ncon
+        for name in TIMERS:
+            timers[name] += data.timer[int(getattr(mujoco.mjtTimer, f"mjTIMER_{name}"))].duration
+    n = steps * len(states)
+    return 1e6 * wall / n, {k: 1e6 * v / n for k, v in timers.items()}, contacts / len(states)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--strategy", default="random_blind", choices=box_empty.STRATEGIES)
+    parser.add_argument("--attempts", type=int, default=6, help="attempts run for the snapshots")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument(
+        "--variants",
+        nargs="+",
+        default=["", "impratio=10,noslip_iterations=4", "impratio=10"],
+        help='model.opt overrides per variant, e.g. "impratio=10,noslip_iterations=4"; "" is '
+        "the model as committed",
+    )
+    args = parser.parse_args(argv)
+    model, states = snapshots(args.strategy, args.attempts)
+    base = {name: getattr(model.opt, name) for v in args.variants for name in parse_variant(v)}
+    walls: dict[str, list[float]] = {v: [] for v in args.variants}
+    last: dict[str, tuple] = {}
+    for _ in range(args.repeats):
+        for variant in args.variants:
+            for name, value in base.items():
+                setattr(model.opt, name, value)
+            for name, value in parse_variant(variant).items():
+                setattr(model.opt, name, type(getattr(model.opt, name))(value))
+            us, timers, contacts = step_all(model, states)
+            walls[variant].append(us)
+            last[variant] = (timers, contacts)
+    print(f"{len(states)} snapshots of {args.strategy} run 0, seed 0; {args.repeats} rounds")
+    for variant in args.variants:
+        timers, contacts = last[variant]
+        detail = ", ".join(f"{k.lower()} {v:.1f}" for k, v in timers.items())
+        print(
+            f"{variant or 'as committed':34s} {statistics.median(walls[variant]):6.1f} us/step "
+            f"({detail}; {contacts:.1f} contacts)"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
