@@ -21,7 +21,6 @@ import mujoco
 import numpy as np
 
 from mp_gym.experiments import box_empty
-from mp_gym.robot import robot as robot_module
 from mp_gym.strategies import empty_box
 
 SNAPSHOT_EVERY = 50  # control ticks
@@ -31,29 +30,25 @@ TIMERS = ("POS_COLLISION", "POS_MAKE", "POS_PROJECT", "CONSTRAINT")
 
 def snapshots(strategy: str, attempts: int, limit: int = 300) -> tuple[mujoco.MjModel, list]:
     """The model and up to ``limit`` physics states of a box-emptying run's first attempts."""
-    states: list[np.ndarray] = []
-    ticks = 0
-    step = robot_module.Robot.step
-
-    def keeping(self, n_physics_steps=None):
-        nonlocal ticks
-        ticks += 1
-        if ticks % SNAPSHOT_EVERY == 0 and len(states) < limit:
-            state = np.empty(mujoco.mj_stateSize(self.model, STATE))
-            mujoco.mj_getState(self.model, self.data, state, STATE)
-            states.append(state)
-        return step(self, n_physics_steps)
-
     spec = next(
         s for s in box_empty.trial_specs(1, 0) if s["strategy"] == strategy and s["run"] == 0
     )
     env, chosen, _ = box_empty.trial_setup(spec)
-    robot_module.Robot.step = keeping
-    try:
-        empty_box(env, chosen, max_attempts=attempts, max_primitives=2000)
-    finally:
-        robot_module.Robot.step = step
-    return env.unwrapped.model, states
+    model, data = env.unwrapped.model, env.unwrapped.robot.data
+    states: list[np.ndarray] = []
+    ticks = 0
+
+    def keep(_plant) -> None:  # after every control tick
+        nonlocal ticks
+        ticks += 1
+        if ticks % SNAPSHOT_EVERY == 0 and len(states) < limit:
+            state = np.empty(mujoco.mj_stateSize(model, STATE))
+            mujoco.mj_getState(model, data, state, STATE)
+            states.append(state)
+
+    env.unwrapped.plant.step_hooks.append(keep)
+    empty_box(env, chosen, max_attempts=attempts, max_primitives=2000)
+    return model, states
 
 
 def parse_variant(text: str) -> dict[str, float]:
