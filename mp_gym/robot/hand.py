@@ -21,6 +21,7 @@ them touch.
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar
 
 import mujoco
@@ -195,6 +196,14 @@ class Hand:
         sizes = {len(t) for t in self._touch_sites}
         self._thumb_sites = self._touch_sites[-1]
         self._other_sites = np.array(self._touch_sites[:-1]) if nf > 1 and len(sizes) == 1 else None
+        # and as views of this data's site positions where each finger's sites are contiguous:
+        # the aperture of every control tick then indexes nothing
+        self._aperture_views = None
+        if self._other_sites is not None:
+            views = [_view(data.site_xpos, as_index(t)) for t in self._touch_sites]
+            if all(v is not None for v in views):
+                n = len(self._thumb_sites)
+                self._aperture_views = (views[-1], views[:-1], np.empty((n, 3)), np.empty((n, 3)))
         self._fingers_of_act = [
             [k for k, f in enumerate(spec.fingers) if f.actuator == n] for n in names[: self._nfa]
         ]
@@ -266,6 +275,19 @@ class Hand:
         """Narrowest opening (m) between opposing pad sites: site i of the last finger (the
         thumb) against site i of the others (their mean), the closest pair; pad centres where
         the fingers' site counts differ."""
+        if d is self.data and self._aperture_views is not None:
+            # the same sums in the same order as below, into buffers (no index, no allocation)
+            thumb, others, mean, diff = self._aperture_views
+            if len(others) == 1:
+                np.subtract(thumb, others[0], out=diff)
+            else:
+                np.add(others[0], others[1], out=mean)
+                for other in others[2:]:
+                    mean += other
+                mean /= len(others)
+                np.subtract(thumb, mean, out=diff)
+            np.multiply(diff, diff, out=diff)
+            return math.sqrt(diff.sum(axis=1).min())
         xpos = d.site_xpos
         sites = self._touch_sites
         if len(sites) == 1:
