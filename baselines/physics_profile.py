@@ -56,8 +56,13 @@ def parse_variant(text: str) -> dict[str, float]:
     fields); ``""`` is the model as it is."""
     out = {}
     for part in filter(None, (p.strip() for p in text.split(","))):
-        name, _, value = part.partition("=")
-        out[name.strip()] = float(value)
+        name, _, value = (x.strip() for x in part.partition("="))
+        if not hasattr(mujoco.MjOption(), name):
+            raise argparse.ArgumentTypeError(f"{name!r} is not a field of model.opt (MjOption)")
+        try:
+            out[name] = float(value)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{part!r}: expected NAME=NUMBER") from None
     return out
 
 
@@ -94,15 +99,19 @@ def main(argv=None) -> int:
         "the model as committed",
     )
     args = parser.parse_args(argv)
+    try:
+        variants = {v: parse_variant(v) for v in args.variants}
+    except argparse.ArgumentTypeError as exc:
+        parser.error(f"--variants: {exc}")
     model, states = snapshots(args.strategy, args.attempts)
-    base = {name: getattr(model.opt, name) for v in args.variants for name in parse_variant(v)}
+    base = {name: getattr(model.opt, name) for v in variants.values() for name in v}
     walls: dict[str, list[float]] = {v: [] for v in args.variants}
     last: dict[str, tuple] = {}
     for _ in range(args.repeats):
         for variant in args.variants:
             for name, value in base.items():
                 setattr(model.opt, name, value)
-            for name, value in parse_variant(variant).items():
+            for name, value in variants[variant].items():
                 setattr(model.opt, name, type(getattr(model.opt, name))(value))
             us, timers, contacts = step_all(model, states)
             walls[variant].append(us)
