@@ -7,7 +7,7 @@ For every registered env, in its own process (so that its peak RSS is its own):
 - ``env``: physics steps per second inside ``env.step`` (the sum of ``info["physics_steps"]``
   over the wall time of the step calls: translation, controller ticks, conditions, observations
   and physics together);
-- ``raw``: while the sequence runs, the plant records the full physics state (``mj_getState``)
+- ``raw``: while the sequence runs, the plant records the whole physics data (``mj_copyData``)
   every few control ticks and the actuator controls of every tick; after each step, raw
   ``mj_step`` of the same model replays the same physics from each snapshot, the recorded
   controls set tick by tick, and only the ``mj_step`` calls are timed (``replay_exact``: the
@@ -101,15 +101,21 @@ def scripted_actions(env, info: dict) -> list[dict]:
 
 class _RawReplay:
     """A plant step hook (``plant.step_hooks``) that records the physics the env ran, so that
-    raw ``mj_step`` can run exactly the same physics: the full state (``mj_getState``) every
-    ``every`` control ticks and the actuator controls of every tick. :meth:`replay` then steps a
-    data of its own from each snapshot through the recorded controls, one control period per
-    tick, timing only the ``mj_step`` calls: the same states, contacts and solver work as inside
-    ``env.step``, without the controllers. ``exact`` says whether each replay landed bitwise on
-    the env's next snapshot (it does when nothing but ``ctrl`` drives the physics).
+    raw ``mj_step`` can run exactly the same physics: a copy of the whole ``MjData``
+    (``mj_copyData``) every ``every`` control ticks and the actuator controls of every tick.
+    :meth:`replay` then steps a data of its own from each copy through the recorded controls,
+    one control period per tick, timing only the ``mj_step`` calls: the same states, contacts
+    and solver work as inside ``env.step``, without the controllers. ``exact`` says whether each
+    replay landed bitwise on the env's next copy (its ``mj_getState``; it does when nothing but
+    ``ctrl`` drives the physics).
 
-    The hook costs one Python call and one copy of ``ctrl`` per tick and one ``mj_getState``
-    per ``every`` ticks, a bias against the env side.
+    The whole data, not only ``mj_getState``'s integration state: with sleeping enabled
+    (:func:`mp_gym.world.build_world`) which trees sleep, and the kinematics they keep from when
+    they fell asleep, are part of what the next step does, and no ``mjtState`` holds them.
+
+    The hook costs one Python call and one copy of ``ctrl`` per tick and one ``mj_copyData``
+    per ``every`` ticks, a bias against the env side; the copies are a pool reused step after
+    step (a few MB of resident memory).
     """
 
     def __init__(self, model, every: int, nstep: int) -> None:
@@ -122,17 +128,20 @@ class _RawReplay:
         self.every = every
         self.nstep = nstep
         self.ticks = 0
-        self.segments: list[tuple[np.ndarray, list[np.ndarray]]] = []
+        self.segments: list[tuple[Any, list[np.ndarray]]] = []
+        self._pool: list[Any] = []
         self.steps = 0
         self.wall = 0.0
         self.exact = True
 
-    def _snapshot(self, plant) -> np.ndarray:
+    def _snapshot(self, plant):
         import mujoco
 
-        state = np.empty(self.size)
-        mujoco.mj_getState(plant.robot.model, plant.robot.data, state, self.spec)
-        return state
+        k = len(self.segments)
+        if k == len(self._pool):
+            self._pool.append(mujoco.MjData(self.model))
+        mujoco.mj_copyData(self._pool[k], self.model, plant.robot.data)
+        return self._pool[k]
 
     def __call__(self, plant) -> None:
         if self.segments:
@@ -147,9 +156,9 @@ class _RawReplay:
         import mujoco
 
         model, data, n = self.model, self.data, self.nstep
-        after = np.empty(self.size)
-        for k, (state, controls) in enumerate(self.segments):
-            mujoco.mj_setState(model, data, state, self.spec)
+        after, expected = np.empty(self.size), np.empty(self.size)
+        for k, (snapshot, controls) in enumerate(self.segments):
+            mujoco.mj_copyData(data, model, snapshot)
             for ctrl in controls:
                 data.ctrl[:] = ctrl
                 t0 = time.perf_counter()
@@ -158,7 +167,8 @@ class _RawReplay:
             self.steps += n * len(controls)
             if k + 1 < len(self.segments):
                 mujoco.mj_getState(model, data, after, self.spec)
-                self.exact = self.exact and np.array_equal(after, self.segments[k + 1][0])
+                mujoco.mj_getState(model, self.segments[k + 1][0], expected, self.spec)
+                self.exact = self.exact and np.array_equal(after, expected)
         self.segments.clear()
         self.ticks = 0
 

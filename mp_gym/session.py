@@ -80,15 +80,19 @@ def make_session(
     control_period: float = CONTROL_PERIOD,
     noise: SensorNoise | None = None,
     factory_options: Mapping | None = None,
+    sleep: bool = False,
 ) -> Session:
     """Compile a world with the robot at its home keyframe and wrap it for execution.
 
     ``seed`` seeds the robot's streams (sensor noise: :mod:`mp_gym.seeding`); with
     ``MPGYM_PERTURB=N`` set, the free objects are jittered (:func:`perturb_objects`) and the
-    noise streams are those of the seed mixed with N.
+    noise streams are those of the seed mixed with N. ``sleep``: let objects at rest sleep
+    (:func:`mp_gym.world.build_world`).
     """
     spec = embodiments.module(embodiment).SPEC
-    model, info = build_world(spec.scene_path(), objects, box=box, tray=tray, primitives=primitives)
+    model, info = build_world(
+        spec.scene_path(), objects, box=box, tray=tray, primitives=primitives, sleep=sleep
+    )
     data = mujoco.MjData(model)
     go_home(model, data, spec.home_key)
     seq = seed_sequence(seed)

@@ -219,3 +219,31 @@ def test_a_random_action_episode_runs_to_its_end(env_id):
     assert steps <= env.spec.max_episode_steps
     assert events <= {"success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure"}
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ["BoxEmpty-Tombatossals-v0", "BoxEmpty-Melfa-v0"])
+def test_box_emptying_lets_resting_objects_sleep_and_never_the_robot(env_id):
+    import mujoco
+
+    from mp_gym.errors import ParameterError
+
+    sleep_flag = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    env = gym.make(env_id).unwrapped
+    assert env.sleep and env.model.opt.enableflags & sleep_flag
+    env.reset(seed=0)
+    for _ in range(env.robot.ticks(1.0)):  # the robot holds still for a second
+        env.plant.step()
+    m, d = env.model, env.data
+    trees = [m.body_treeid[env.world.objects[n].body_id] for n in env.world.objects]
+    assert any(d.tree_asleep[t] >= 0 for t in trees)  # an object at rest in the box sleeps
+    joint = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, env.robot.spec.arm_joints[0])
+    arm_body = m.jnt_bodyid[joint]  # the actuated robot is never put to sleep
+    assert m.tree_sleep_policy[m.body_treeid[arm_body]] in (
+        int(mujoco.mjtSleepPolicy.mjSLEEP_NEVER),
+        int(mujoco.mjtSleepPolicy.mjSLEEP_AUTO_NEVER),
+    )
+    assert d.tree_asleep[m.body_treeid[arm_body]] < 0
+    for off in (gym.make("GraspRobustness-Tombatossals-v0"), gym.make(env_id, sleep=False)):
+        assert not off.unwrapped.sleep and not off.unwrapped.model.opt.enableflags & sleep_flag
+    with pytest.raises(ParameterError, match="sleep = 'yes'"):
+        gym.make(env_id, sleep="yes")

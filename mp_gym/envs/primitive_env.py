@@ -59,6 +59,12 @@ class ObservationEntry:
 ENV_STREAMS = ("approach", "faults", "perturb.pose")
 
 
+#: Sleep bookkeeping that MuJoCo 4.0.1's pickle of an MjData loses (it keeps ``tree_asleep``
+#: but zeroes these counts, and a restored env then steps otherwise than the original): carried
+#: beside it.
+_AWAKE_COUNTS = ("nbody_awake", "ntree_awake", "nv_awake")
+
+
 def _entry(step) -> dict | None:
     if step is None:
         return None
@@ -85,12 +91,18 @@ class PrimitiveEnv(gym.Env):
             detector senses it (the ``grasp_stable`` entry): holding, transport, place and
             release; empty, move, push, slide and grasp. Off by default (a mask advises a
             learner; the env runs any primitive it is given).
+        sleep: let objects that have come to rest sleep (MuJoCo's sleeping islands,
+            :func:`mp_gym.world.build_world`) until an awake body touches them: physics skips
+            their contacts with each other and the static world. ``None``: the task's
+            :attr:`SLEEP` (on for box emptying, whose clutter rests most of the time).
         width, height: rendered frame size; depth_shape: (H, W) of the depth observation.
     """
 
     #: Attributes that change during an episode and travel with a pickled env.
     _episode_state: ClassVar[tuple[str, ...]] = ("_last_event",)
     metadata: ClassVar[dict] = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
+    #: Whether objects at rest sleep when the ``sleep`` argument is None.
+    SLEEP: ClassVar[bool] = False
 
     def __init__(
         self,
@@ -102,6 +114,7 @@ class PrimitiveEnv(gym.Env):
         grasp_controller: str = "robust",
         primitive_cost: float = 0.01,
         sensed_preconditions: bool = False,
+        sleep: bool | None = None,
         width: int = 480,
         height: int = 360,
     ) -> None:
@@ -129,6 +142,7 @@ class PrimitiveEnv(gym.Env):
             grasp_controller=grasp_controller,
             primitive_cost=primitive_cost,
             sensed_preconditions=sensed_preconditions,
+            sleep=sleep,
             width=width,
             height=height,
         )
@@ -145,10 +159,17 @@ class PrimitiveEnv(gym.Env):
                 f"sensed_preconditions = {sensed_preconditions!r}: expected True or False"
             )
         self.sensed_preconditions = bool(sensed_preconditions)
+        if sleep is not None and not isinstance(sleep, bool | np.bool_):
+            raise ParameterError(f"sleep = {sleep!r}: expected True, False or None")
+        self.sleep = self.SLEEP if sleep is None else bool(sleep)
         self._width, self._height = width, height
         world = self._world()
         self.session = make_session(
-            embodiment, control_period=control_period, factory_options=options, **world
+            embodiment,
+            control_period=control_period,
+            factory_options=options,
+            sleep=self.sleep,
+            **world,
         )
         self.model, self.data = self.session.model, self.session.data
         self.robot, self.plant = self.session.robot, self.session.plant
@@ -453,6 +474,7 @@ class PrimitiveEnv(gym.Env):
         return {
             "kwargs": self._task_kwargs(),
             "data": self.data,
+            "awake": {k: getattr(self.data, k) for k in _AWAKE_COUNTS},
             "parts": {name: episode_state(part) for name, part in self._parts().items()},
             "rng": self._np_random,
             "streams": None if self._streams is None else dict(self._streams),
@@ -465,6 +487,8 @@ class PrimitiveEnv(gym.Env):
     def __setstate__(self, saved):
         self.__init__(**saved["kwargs"])
         mujoco.mj_copyData(self.data, self.model, saved["data"])  # in place: views stay live
+        for key, value in saved["awake"].items():
+            setattr(self.data, key, value)
         for name, part in self._parts().items():
             restore_episode_state(part, saved["parts"][name])
         self._np_random = saved["rng"]

@@ -63,6 +63,7 @@ class BoxEmptyEnv(PrimitiveEnv):
     """
 
     _episode_state = (*PrimitiveEnv._episode_state, "_delivered")
+    SLEEP = True  # most of the box rests while the hand works on one object
 
     def __init__(
         self,

@@ -27,6 +27,7 @@ def build_world(
     box: bool = False,
     tray: bool = False,
     primitives: Sequence[PrimitiveObject] = (),
+    sleep: bool = False,
 ) -> tuple[mujoco.MjModel, WorldInfo]:
     """Compose a robot scene with objects and fixtures and compile it once.
 
@@ -36,6 +37,10 @@ def build_world(
         box: add the open box of the box-emptying task (``objects/box.xml``).
         tray: add the destination tray (``objects/tray.xml``).
         primitives: boxes, cylinders and spheres to add, free (objects) or static (obstacles).
+        sleep: enable MuJoCo's sleeping islands: objects that have come to rest leave the
+            pipeline (their contacts with each other and the static world are skipped) until an
+            awake body touches them. The robot, being actuated, never sleeps. It pays in clutter
+            (a box of objects at rest); elsewhere it changes trajectories for little gain.
 
     Returns:
         The compiled model (its keyframes keep the robot's values; the new free joints take
@@ -56,6 +61,8 @@ def build_world(
         if not prim.static:
             kinds[prim.name] = f"primitive:{prim.shape}"
 
+    if sleep:
+        spec.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     model = spec.compile()
     return model, _world_info(model, robot_scene, kinds, primitives, box=box, tray=tray)
 
