@@ -9,6 +9,14 @@ solver, noslip's projection) and the mean number of contacts::
 
     python baselines/physics_profile.py
     python baselines/physics_profile.py --variants "impratio=10,noslip_iterations=4" "impratio=50"
+
+Sleeping islands cannot be judged on snapshots (no ``mjtState`` holds which trees sleep, and a
+restored state starts every tree awake): ``--sleep`` runs the trial's first ``--attempts``
+attempts live, once with the objects allowed to sleep (the BoxEmpty default) and once without,
+and prints MuJoCo's step timer per ``mj_step`` with the same stages. The two runs take other
+trajectories from the first sleep on: compare their cost per step, not their steps::
+
+    python baselines/physics_profile.py --sleep --attempts 30
 """
 
 from __future__ import annotations
@@ -86,11 +94,45 @@ def step_all(model: mujoco.MjModel, states: list, steps: int = 20) -> tuple[floa
     return 1e6 * wall / n, {k: 1e6 * v / n for k, v in timers.items()}, contacts / len(states)
 
 
+def live(strategy: str, attempts: int, sleep: bool) -> tuple[float, dict, float, int]:
+    """Run 0 of ``strategy`` (seed 0) for ``attempts`` attempts: microseconds per ``mj_step``
+    (MuJoCo's step timer), the stages' timers (us per step), mean contacts at the end of a
+    control tick, and the physics steps run."""
+    spec = next(
+        s for s in box_empty.trial_specs(1, 0) if s["strategy"] == strategy and s["run"] == 0
+    )
+    env, chosen, _ = box_empty.trial_setup(spec, sleep=sleep)
+    data = env.unwrapped.robot.data
+    contacts = [0, 0]
+
+    def count(_plant) -> None:
+        contacts[0] += data.ncon
+        contacts[1] += 1
+
+    env.unwrapped.plant.step_hooks.append(count)
+    for timer in data.timer:
+        timer.duration, timer.number = 0.0, 0
+    empty_box(env, chosen, max_attempts=attempts, max_primitives=2000)
+    n = data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)].number
+    timers = {
+        k: 1e6 * data.timer[int(getattr(mujoco.mjtTimer, f"mjTIMER_{k}"))].duration / n
+        for k in TIMERS
+    }
+    us = 1e6 * data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)].duration / n
+    env.close()
+    return us, timers, contacts[0] / max(1, contacts[1]), n
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--strategy", default="random_blind", choices=box_empty.STRATEGIES)
     parser.add_argument("--attempts", type=int, default=6, help="attempts run for the snapshots")
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument(
+        "--sleep",
+        action="store_true",
+        help="run the attempts live with the objects allowed to sleep and without (see above)",
+    )
     parser.add_argument(
         "--variants",
         nargs="+",
@@ -103,6 +145,16 @@ def main(argv=None) -> int:
         variants = {v: parse_variant(v) for v in args.variants}
     except argparse.ArgumentTypeError as exc:
         parser.error(f"--variants: {exc}")
+    if args.sleep:
+        print(f"{args.strategy} run 0, seed 0, its first {args.attempts} attempts, live")
+        for sleep in (True, False):
+            us, timers, contacts, n = live(args.strategy, args.attempts, sleep)
+            detail = ", ".join(f"{k.lower()} {v:.1f}" for k, v in timers.items())
+            print(
+                f"{'sleep' if sleep else 'no sleep':10s} {us:6.1f} us/step ({detail}; "
+                f"{contacts:.1f} contacts; {n} steps)"
+            )
+        return 0
     model, states = snapshots(args.strategy, args.attempts)
     base = {name: getattr(model.opt, name) for v in variants.values() for name in v}
     walls: dict[str, list[float]] = {v: [] for v in args.variants}

@@ -44,3 +44,13 @@ def test_step_all_times_the_states_it_is_given():
     us, timers, contacts = physics_profile.step_all(model, [state, state], steps=5)
     assert us > 0.0 and contacts == 4.0
     assert set(timers) == set(physics_profile.TIMERS) and timers["POS_COLLISION"] > 0.0
+
+
+def test_sleep_is_profiled_live_with_and_without(capsys):
+    assert physics_profile.main(["--sleep", "--attempts", "1"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[1].startswith("sleep ") and lines[2].startswith("no sleep ")
+    for line in lines[1:]:
+        us = float(line.split("us/step")[0].split()[-1])
+        steps = int(line.split("contacts; ")[1].split()[0])
+        assert us > 0.0 and steps > 0

@@ -77,8 +77,9 @@ def expected_cost(spec: dict) -> float:
     return _COST.get(spec["strategy"], 1.0) * spec["objects"]
 
 
-def trial_setup(spec: dict):
-    """The env (reset) and the strategy of one trial, and the objects' kinds in the box."""
+def trial_setup(spec: dict, **env_kwargs):
+    """The env (reset) and the strategy of one trial, and the objects' kinds in the box;
+    ``env_kwargs`` go to the env (a profile's ``sleep=False``)."""
     import gymnasium as gym
 
     import mp_gym  # noqa: F401  (registers the environments)
@@ -87,7 +88,9 @@ def trial_setup(spec: dict):
 
     rng = np.random.default_rng(spec["object_seed"])
     objects = tuple(rng.choice(HOUSEHOLD, size=spec["objects"], replace=False).tolist())
-    env = gym.make("BoxEmpty-Tombatossals-v0", objects=objects, max_episode_steps=10**7)
+    env = gym.make(
+        "BoxEmpty-Tombatossals-v0", objects=objects, max_episode_steps=10**7, **env_kwargs
+    )
     env.reset(seed=spec["seed"])
     strategy = CLASSES[spec["strategy"]](np.random.default_rng(spec["strategy_seed"]))
     return env, strategy, objects
