@@ -10,11 +10,11 @@ solver, noslip's projection) and the mean number of contacts::
     python baselines/physics_profile.py
     python baselines/physics_profile.py --variants "impratio=10,noslip_iterations=4" "impratio=50"
 
-Sleeping islands cannot be judged on snapshots (no ``mjtState`` holds which trees sleep, and a
-restored state starts every tree awake): ``--sleep`` runs the trial's first ``--attempts``
-attempts live, once with the objects allowed to sleep (the BoxEmpty default) and once without,
-and prints MuJoCo's step timer per ``mj_step`` with the same stages. The two runs take other
-trajectories from the first sleep on: compare their cost per step, not their steps::
+Sleeping islands cannot be judged on snapshots (no ``mjtState`` holds which trees sleep, so a
+state restored into another data does not sleep as it did): ``--sleep`` runs the trial's first
+``--attempts`` attempts live, once with the objects allowed to sleep (the BoxEmpty default) and
+once without, and prints MuJoCo's step timer per ``mj_step`` with the same stages. The two runs
+take other trajectories from the first sleep on: compare their cost per step, not their steps::
 
     python baselines/physics_profile.py --sleep --attempts 30
 """
@@ -41,7 +41,7 @@ def snapshots(strategy: str, attempts: int, limit: int = 300) -> tuple[mujoco.Mj
     spec = next(
         s for s in box_empty.trial_specs(1, 0) if s["strategy"] == strategy and s["run"] == 0
     )
-    env, chosen, _ = box_empty.trial_setup(spec)
+    env, chosen, _ = box_empty.trial_setup(spec, sleep=False)  # snapshots hold no sleep state
     model, data = env.unwrapped.model, env.unwrapped.robot.data
     states: list[np.ndarray] = []
     ticks = 0
@@ -141,6 +141,8 @@ def main(argv=None) -> int:
         "the model as committed",
     )
     args = parser.parse_args(argv)
+    if args.attempts < 1:
+        parser.error(f"--attempts: at least 1, got {args.attempts}")
     try:
         variants = {v: parse_variant(v) for v in args.variants}
     except argparse.ArgumentTypeError as exc:

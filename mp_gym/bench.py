@@ -115,7 +115,7 @@ class _RawReplay:
 
     The hook costs one Python call and one copy of ``ctrl`` per tick and one ``mj_copyData``
     per ``every`` ticks, a bias against the env side; the copies are a pool reused step after
-    step (a few MB of resident memory).
+    step (1-14 MB more peak RSS than the state vectors they replaced, at 1991aa0).
     """
 
     def __init__(self, model, every: int, nstep: int) -> None:

@@ -24,11 +24,15 @@ def test_a_variant_names_model_opt_fields_with_numbers():
         physics_profile.parse_variant("impratio=ten")
 
 
-def test_a_bad_variant_is_a_usage_error_not_a_traceback(capsys):
+@pytest.mark.parametrize(
+    ("argv", "named"),
+    [(["--variants", "impratio"], "--variants"), (["--sleep", "--attempts", "0"], "--attempts")],
+)
+def test_a_bad_argument_is_a_usage_error_not_a_traceback(capsys, argv, named):
     with pytest.raises(SystemExit) as exit_info:
-        physics_profile.main(["--variants", "impratio"])
+        physics_profile.main(argv)
     assert exit_info.value.code == 2
-    assert "--variants" in capsys.readouterr().err
+    assert named in capsys.readouterr().err
 
 
 def test_step_all_times_the_states_it_is_given():
