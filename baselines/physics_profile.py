@@ -36,11 +36,16 @@ STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 TIMERS = ("POS_COLLISION", "POS_MAKE", "POS_PROJECT", "CONSTRAINT")
 
 
-def snapshots(strategy: str, attempts: int, limit: int = 300) -> tuple[mujoco.MjModel, list]:
-    """The model and up to ``limit`` physics states of a box-emptying run's first attempts."""
-    spec = next(
+def _run0(strategy: str) -> dict:
+    """The spec of ``mp-gym experiment box-empty``'s run 0 of ``strategy``, seed 0."""
+    return next(
         s for s in box_empty.trial_specs(1, 0) if s["strategy"] == strategy and s["run"] == 0
     )
+
+
+def snapshots(strategy: str, attempts: int, limit: int = 300) -> tuple[mujoco.MjModel, list]:
+    """The model and up to ``limit`` physics states of a box-emptying run's first attempts."""
+    spec = _run0(strategy)
     env, chosen, _ = box_empty.trial_setup(spec, sleep=False)  # snapshots hold no sleep state
     model, data = env.unwrapped.model, env.unwrapped.robot.data
     states: list[np.ndarray] = []
@@ -98,9 +103,7 @@ def live(strategy: str, attempts: int, sleep: bool) -> tuple[float, dict, float,
     """Run 0 of ``strategy`` (seed 0) for ``attempts`` attempts: microseconds per ``mj_step``
     (MuJoCo's step timer), the stages' timers (us per step), mean contacts at the end of a
     control tick, and the physics steps run."""
-    spec = next(
-        s for s in box_empty.trial_specs(1, 0) if s["strategy"] == strategy and s["run"] == 0
-    )
+    spec = _run0(strategy)
     env, chosen, _ = box_empty.trial_setup(spec, sleep=sleep)
     data = env.unwrapped.robot.data
     contacts = [0, 0]
@@ -113,12 +116,13 @@ def live(strategy: str, attempts: int, sleep: bool) -> tuple[float, dict, float,
     for timer in data.timer:
         timer.duration, timer.number = 0.0, 0
     empty_box(env, chosen, max_attempts=attempts, max_primitives=2000)
-    n = data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)].number
+    step = data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)]
+    n = step.number
     timers = {
         k: 1e6 * data.timer[int(getattr(mujoco.mjtTimer, f"mjTIMER_{k}"))].duration / n
         for k in TIMERS
     }
-    us = 1e6 * data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)].duration / n
+    us = 1e6 * step.duration / n
     env.close()
     return us, timers, contacts[0] / max(1, contacts[1]), n
 
