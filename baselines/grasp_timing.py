@@ -182,6 +182,21 @@ def box(seed: int, runs: int, attempts: int, strategies, sets) -> dict:
     return out
 
 
+#: Budgets (s) of the counterfactual in :func:`_per_held`.
+BUDGETS = (8, 12, 16, 20, 24)
+
+
+def _per_held(grasps: list[dict], budget: float) -> float | None:
+    """Grasp seconds per held grasp had every grasp stopped after ``budget`` s: each costs at most
+    that, and only those held by then count. A first-order estimate (what the attempt after a cut
+    grasp does is not simulated): where it does not fall below the full budget's, a shorter one
+    buys nothing per object."""
+    held = sum(g["held"] and g["seconds"] <= budget for g in grasps)
+    if not held:
+        return None
+    return round(sum(min(g["seconds"], budget) for g in grasps) / held, 1)
+
+
 def _grasp_summary(grasps: list[dict]) -> dict:
     if not grasps:
         return {"grasps": 0}
@@ -194,6 +209,10 @@ def _grasp_summary(grasps: list[dict]) -> dict:
         "sim_s_per_grasp": round(total / len(grasps), 2),
         "sim_s_median": round(statistics.median(g["seconds"] for g in grasps), 2),
         "at_budget": sum(g["at_budget"] for g in grasps),
+        "held": sum(g["held"] for g in grasps),
+        "per_held_if_stopped_at": {
+            b: _per_held(grasps, b) for b in BUDGETS if _per_held(grasps, b) is not None
+        },
         "phase_share": {p: round(s / total, 3) for p, s in phases.most_common()},
     }
 
@@ -209,10 +228,13 @@ def _line(name: str, f: dict) -> str:
     if not f.get("grasps"):
         return head + "no robust grasp"
     shares = ", ".join(f"{p} {100 * v:.0f} %" for p, v in f["phase_share"].items() if v >= 0.01)
+    curve = ", ".join(f"{b} s: {v}" for b, v in f["per_held_if_stopped_at"].items())
+    curve = curve or "any budget: none held"
     return (
         head
         + f"{f['grasps']} grasps, {f['sim_s_per_grasp']} sim s each (median {f['sim_s_median']}), "
-        + f"{f['at_budget']} at the budget; {shares}"
+        + f"{f['held']} held, {f['at_budget']} at the budget; {shares}\n"
+        + f"  grasp seconds per held grasp had every grasp stopped at {curve}"
     )
 
 

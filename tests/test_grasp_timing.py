@@ -35,6 +35,17 @@ def test_a_what_if_names_a_tuning_of_the_grasp_or_a_speed_of_the_hand():
             grasp_timing.parse_sets([bad])
 
 
+def test_the_budget_counterfactual_caps_each_grasp_and_counts_only_what_held_by_then():
+    rows = [
+        {"seconds": 4.0, "held": True},
+        {"seconds": 20.0, "held": True},
+        {"seconds": 24.0, "held": False},
+    ]
+    assert grasp_timing._per_held(rows, 24) == pytest.approx(48.0 / 2)
+    assert grasp_timing._per_held(rows, 12) == pytest.approx((4.0 + 12.0 + 12.0) / 1)
+    assert grasp_timing._per_held(rows, 3) is None  # nothing held by then
+
+
 @pytest.mark.parametrize(
     ("argv", "named"), [(["--set", "x"], "--set"), (["--runs", "0"], "--runs")]
 )
