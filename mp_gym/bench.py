@@ -6,7 +6,7 @@ For every registered env, in its own process (so that its peak RSS is its own):
   slide; what the embodiment cannot execute is left out) from seeded resets;
 - ``env``: physics steps per second inside ``env.step`` (the sum of ``info["physics_steps"]``
   over the wall time of the step calls: translation, controller ticks, conditions, observations
-  and physics together);
+  and physics together, less the time the raw side's recording below takes inside them);
 - ``raw``: while the sequence runs, the plant records the whole physics data (``mj_copyData``)
   every few control ticks and the actuator controls of every tick; after each step, raw
   ``mj_step`` of the same model replays the same physics from each snapshot, the recorded
@@ -114,7 +114,9 @@ class _RawReplay:
     they fell asleep, are part of what the next step does, and no ``mjtState`` holds them.
 
     The hook costs one Python call and one copy of ``ctrl`` per tick and one ``mj_copyData``
-    per ``every`` ticks, a bias against the env side; the copies are a pool reused step after
+    per ``every`` ticks (5-10 us per tick, about 1 % of a step, at 0fbb670): it times itself
+    (``hook_wall``), and :func:`_episode` leaves that time out of the env side, which would
+    otherwise pay for the benchmark's own recording; the copies are a pool reused step after
     step (1-14 MB more peak RSS than the state vectors they replaced, at 1991aa0).
     """
 
@@ -132,6 +134,7 @@ class _RawReplay:
         self._pool: list[Any] = []
         self.steps = 0
         self.wall = 0.0
+        self.hook_wall = 0.0  # this recorder's own time inside env.step
         self.exact = True
 
     def _snapshot(self, plant):
@@ -144,11 +147,13 @@ class _RawReplay:
         return self._pool[k]
 
     def __call__(self, plant) -> None:
+        t0 = time.perf_counter()
         if self.segments:
             self.segments[-1][1].append(plant.robot.data.ctrl.copy())
         if self.ticks % self.every == 0:
             self.segments.append((self._snapshot(plant), []))
         self.ticks += 1
+        self.hook_wall += time.perf_counter() - t0
 
     def replay(self) -> None:
         """Time raw ``mj_step`` through the segments recorded so far, then forget them (the
@@ -177,7 +182,8 @@ def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, i
     """Reset with ``seed`` and run the scripted sequence: (primitive, steps, wall) per step.
 
     With ``raw``, its replay runs right after each step: env and raw timed back to back, so
-    that a load change on a shared machine hits both alike."""
+    that a load change on a shared machine hits both alike; the step's wall time is without the
+    recorder's own (``raw.hook_wall``)."""
     _, info = env.reset(seed=seed)
     plant = env.unwrapped.plant
     if raw is not None:
@@ -185,11 +191,13 @@ def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, i
     records = []
     try:
         for action in scripted_actions(env, info):
+            recording = raw.hook_wall if raw is not None else 0.0
             t0 = time.perf_counter()
             _, _, _, _, info = env.step(action)
-            records.append(
-                (info["primitive"], int(info["physics_steps"]), time.perf_counter() - t0)
-            )
+            wall = time.perf_counter() - t0
+            if raw is not None:
+                wall -= raw.hook_wall - recording
+            records.append((info["primitive"], int(info["physics_steps"]), wall))
             if raw is not None:
                 raw.replay()
     finally:
@@ -416,7 +424,8 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
         f"{' (uncommitted changes)' if m.get('dirty') else ''}; {m['date']}.",
         "",
         "**ratio** = physics steps/s inside `env.step` (scripted pick, place, release, push, "
-        "slide; the step call's whole wall time) / raw `mj_step` steps/s of the same model "
+        "slide; the step call's wall time, less the raw replay's recording) / raw `mj_step` "
+        "steps/s of the same model "
         f"replayed from the env's own states (snapshots every {s['snapshot_every_ticks']} "
         "control ticks, the env's controls replayed tick by tick: the same physics, bitwise); "
         f"median over {s['repeats']} repeats, each pair measured "
