@@ -67,10 +67,11 @@ def trial_specs(
     return specs
 
 
-#: Relative wall time of a run per object (measured, baselines/results/box_empty.json: random
-#: blind 17.4 attempts per object, blind exploration 4.2, vision 2.6): the runner starts the
-#: long runs first so that no worker is left with a random blind run at the end.
-_COST = {"random_blind": 17.0, "blind_exploration": 4.0, "vision": 2.5}
+#: Worker seconds of a run per object (measured: the mean run of 5 objects in
+#: baselines/results/box_empty_sec5/, at 92a5672, took random blind 25.1 s, blind exploration
+#: 38.7 s, vision 6.7 s): the runner starts the long runs first so that no worker is left with a
+#: blind run at the end while the other idles.
+_COST = {"random_blind": 5.0, "blind_exploration": 7.7, "vision": 1.3}
 
 
 def expected_cost(spec: dict) -> float:
