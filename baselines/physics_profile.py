@@ -2,10 +2,11 @@
 
 Runs the first attempts of one box-emptying run (``mp-gym experiment box-empty``'s run 0 of
 seed 0), keeps a snapshot of the physics state every 50 control ticks, then steps the same
-snapshots (20 physics steps each, one control tick) under each variant of ``--variants``,
-interleaved over ``--repeats`` rounds so that a load change on a shared machine hits them alike,
-and prints the median microseconds per ``mj_step``, MuJoCo's own timers (collision, constraint
-solver, noslip's projection) and the mean number of contacts::
+snapshots (20 physics steps each, one control tick as the robot steps it: the sensors computed
+in the last step only) under each variant of ``--variants``, interleaved over ``--repeats``
+rounds so that a load change on a shared machine hits them alike, and prints the median
+microseconds per ``mj_step``, MuJoCo's own timers (collision, constraint solver, noslip's
+projection) and the mean number of contacts::
 
     python baselines/physics_profile.py
     python baselines/physics_profile.py --variants "impratio=10,noslip_iterations=4" "impratio=50"
@@ -29,6 +30,7 @@ import mujoco
 import numpy as np
 
 from mp_gym.experiments import box_empty
+from mp_gym.robot.robot import step_physics
 from mp_gym.strategies import empty_box
 
 SNAPSHOT_EVERY = 50  # control ticks
@@ -90,7 +92,7 @@ def step_all(model: mujoco.MjModel, states: list, steps: int = 20) -> tuple[floa
         for timer in data.timer:
             timer.duration, timer.number = 0.0, 0
         t0 = time.perf_counter()
-        mujoco.mj_step(model, data, steps)
+        step_physics(model, data, steps)  # one control tick, as the robot steps it
         wall += time.perf_counter() - t0
         contacts += data.ncon
         for name in TIMERS:

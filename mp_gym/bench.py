@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from mp_gym.envs.registration import env_id_argument
+from mp_gym.robot.robot import step_physics
 from mp_gym.robot.spec import CONTROL_PERIOD
 
 #: Control ticks between two state snapshots of the raw replay.
@@ -104,10 +105,10 @@ class _RawReplay:
     raw ``mj_step`` can run exactly the same physics: a copy of the whole ``MjData``
     (``mj_copyData``) every ``every`` control ticks and the actuator controls of every tick.
     :meth:`replay` then steps a data of its own from each copy through the recorded controls,
-    one control period per tick, timing only the ``mj_step`` calls: the same states, contacts
-    and solver work as inside ``env.step``, without the controllers. ``exact`` says whether each
-    replay landed bitwise on the env's next copy (its ``mj_getState``; it does when nothing but
-    ``ctrl`` drives the physics).
+    one control period per tick as the robot steps it (:func:`~mp_gym.robot.robot.step_physics`),
+    timing only those calls: the same states, contacts and solver work as inside ``env.step``,
+    without the controllers. ``exact`` says whether each replay landed bitwise on the env's
+    next copy (its ``mj_getState``; it does when nothing but ``ctrl`` drives the physics).
 
     The whole data, not only ``mj_getState``'s integration state: with sleeping enabled
     (:func:`mp_gym.world.build_world`) which trees sleep, and the kinematics they keep from when
@@ -167,7 +168,7 @@ class _RawReplay:
             for ctrl in controls:
                 data.ctrl[:] = ctrl
                 t0 = time.perf_counter()
-                mujoco.mj_step(model, data, n)
+                step_physics(model, data, n)
                 self.wall += time.perf_counter() - t0
             self.steps += n * len(controls)
             if k + 1 < len(self.segments):

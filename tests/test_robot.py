@@ -14,7 +14,13 @@ import pytest
 from mp_gym.embodiments.tombatossals import SPEC
 from mp_gym.errors import MpGymError, ParameterError, UnknownNameError
 from mp_gym.paths import asset_path
-from mp_gym.robot.robot import CapabilityError, Robot, SensorNoise, orientation_error
+from mp_gym.robot.robot import (
+    CapabilityError,
+    Robot,
+    SensorNoise,
+    orientation_error,
+    step_physics,
+)
 from mp_gym.robot.spec import CONTROL_PERIOD, FingerSpec, RobotSpec
 
 DOWN = np.diag([-1.0, 1.0, -1.0])
@@ -64,6 +70,36 @@ def test_step_advances_one_control_period_or_n_steps():
     assert d.time == pytest.approx(CONTROL_PERIOD)
     robot.step(3)
     assert d.time == pytest.approx(CONTROL_PERIOD + 0.006)
+
+
+def test_a_tick_computes_the_sensors_in_its_last_physics_step_only_and_changes_nothing():
+    # a box dropped into the closing hand: contacts on the pads, the wrist F/T loaded
+    m, d, robot = build(objects=[("box", mujoco.mjtGeom.mjGEOM_BOX, [0.02] * 3, 0.2, [0, 0, 0])])
+    box = m.body("box").jntadr[0]
+    d.qpos[m.jnt_qposadr[box] : m.jnt_qposadr[box] + 3] = robot.arm.tcp_pose()[0]
+    mujoco.mj_forward(m, d)
+    robot.hand.close()
+    reference = mujoco.MjData(m)
+    mujoco.mj_copyData(reference, m, d)
+    touched = False
+    n = robot.physics_steps_per_tick
+    for _ in range(25):
+        robot.arm.tick(n * m.opt.timestep)  # what Robot.step does before stepping
+        robot.hand.tick(n * m.opt.timestep)
+        reference.ctrl[:] = d.ctrl
+        step_physics(m, d, n)
+        mujoco.mj_step(m, reference, n)
+        for field in ("qpos", "qvel", "act", "sensordata", "efc_force", "cfrc_ext"):
+            assert np.array_equal(getattr(d, field), getattr(reference, field)), field
+        touched = touched or bool(np.any(d.sensordata[: len(d.sensordata) - 6] > 0))
+    assert touched and d.ncon > 0  # the sensors had something to read
+    assert m.opt.disableflags == 0  # the flag is back
+    # a model whose sensors are off keeps them off, and its readings stay as they were
+    m.opt.disableflags = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+    before = d.sensordata.copy()
+    step_physics(m, d, 20)
+    assert m.opt.disableflags == int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+    assert np.array_equal(d.sensordata, before)
 
 
 def test_reset_restores_controller_state_without_touching_physics():

@@ -2,7 +2,9 @@
 
 Controllers are written against :class:`Robot` (its :class:`Arm`, :class:`Hand` and
 :class:`Sensors`) only. One :meth:`Robot.step` is one control tick: the arm's and the hand's
-targets advance by one control period, then ``mujoco.mj_step`` runs that period's physics steps.
+targets advance by one control period, then ``mujoco.mj_step`` runs that period's physics steps
+(:func:`step_physics`: the sensors computed in the last of them only, the one whose readings a
+tick sees).
 """
 
 from __future__ import annotations
@@ -28,7 +30,31 @@ __all__ = [
     "Sensors",
     "missing_name",
     "orientation_error",
+    "step_physics",
 ]
+
+
+_SENSORS_OFF = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+
+
+def step_physics(model: mujoco.MjModel, data: mujoco.MjData, n: int) -> None:
+    """``n`` physics steps, the sensors computed in the last one only.
+
+    A control tick reads the sensors once, after its last physics step, and MuJoCo's sensors are
+    outputs that nothing in the dynamics reads: computing them in the steps before (the touch
+    pads, and the post-constraint pass the wrist F/T needs: 6-10 % of a step, at 8d20341) changes
+    no state, so the trajectory is bitwise the same and the last step leaves ``sensordata`` as
+    ``mj_step(model, data, n)`` would. A model whose sensors are already disabled stays so."""
+    opt = model.opt
+    flags = opt.disableflags
+    if n > 1 and not flags & _SENSORS_OFF:
+        opt.disableflags = flags | _SENSORS_OFF
+        try:
+            mujoco.mj_step(model, data, n - 1)
+        finally:
+            opt.disableflags = flags
+        n = 1
+    mujoco.mj_step(model, data, n)
 
 
 class Robot:
@@ -117,7 +143,7 @@ class Robot:
         dt = n * self._timestep
         self.arm.tick(dt)
         self.hand.tick(dt)
-        mujoco.mj_step(self.model, self.data, n)
+        step_physics(self.model, self.data, n)
 
 
 def missing_name(spec: RobotSpec) -> str | None:
