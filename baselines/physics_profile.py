@@ -10,6 +10,7 @@ projection) and the mean number of contacts::
 
     python baselines/physics_profile.py
     python baselines/physics_profile.py --variants "impratio=10,noslip_iterations=4" "impratio=50"
+    python baselines/physics_profile.py --variants "" --sensors-every-step
 
 Sleeping islands cannot be judged on snapshots (no ``mjtState`` holds which trees sleep, so a
 state restored into another data does not sleep as it did): ``--sleep`` runs the trial's first
@@ -34,6 +35,8 @@ from mp_gym.robot.robot import step_physics
 from mp_gym.strategies import empty_box
 
 SNAPSHOT_EVERY = 50  # control ticks
+#: The row of ``--sensors-every-step``: the model as committed, stepped by plain ``mj_step``.
+EVERY_STEP = "as committed, sensors in every step"
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 TIMERS = ("POS_COLLISION", "POS_MAKE", "POS_PROJECT", "CONSTRAINT")
 
@@ -81,8 +84,11 @@ def parse_variant(text: str) -> dict[str, float]:
     return out
 
 
-def step_all(model: mujoco.MjModel, states: list, steps: int = 20) -> tuple[float, dict, float]:
-    """Microseconds per ``mj_step`` over ``states``, the timers (us per step), mean contacts."""
+def step_all(
+    model: mujoco.MjModel, states: list, steps: int = 20, sensors_every_step: bool = False
+) -> tuple[float, dict, float]:
+    """Microseconds per ``mj_step`` over ``states``, the timers (us per step), mean contacts;
+    ``sensors_every_step``: plain ``mj_step``, the sensors computed in each of the steps."""
     data = mujoco.MjData(model)
     wall, contacts = 0.0, 0
     timers = dict.fromkeys(TIMERS, 0.0)
@@ -92,7 +98,10 @@ def step_all(model: mujoco.MjModel, states: list, steps: int = 20) -> tuple[floa
         for timer in data.timer:
             timer.duration, timer.number = 0.0, 0
         t0 = time.perf_counter()
-        step_physics(model, data, steps)  # one control tick, as the robot steps it
+        if sensors_every_step:
+            mujoco.mj_step(model, data, steps)
+        else:
+            step_physics(model, data, steps)  # one control tick, as the robot steps it
         wall += time.perf_counter() - t0
         contacts += data.ncon
         for name in TIMERS:
@@ -140,6 +149,11 @@ def main(argv=None) -> int:
         help="run the attempts live with the objects allowed to sleep and without (see above)",
     )
     parser.add_argument(
+        "--sensors-every-step",
+        action="store_true",
+        help="also step the snapshots with plain mj_step, the sensors computed in every step",
+    )
+    parser.add_argument(
         "--variants",
         nargs="+",
         default=["", "impratio=10,noslip_iterations=4", "impratio=10"],
@@ -165,19 +179,20 @@ def main(argv=None) -> int:
         return 0
     model, states = snapshots(args.strategy, args.attempts)
     base = {name: getattr(model.opt, name) for v in variants.values() for name in v}
-    walls: dict[str, list[float]] = {v: [] for v in args.variants}
+    rows = list(args.variants) + ([EVERY_STEP] if args.sensors_every_step else [])
+    walls: dict[str, list[float]] = {v: [] for v in rows}
     last: dict[str, tuple] = {}
     for _ in range(args.repeats):
-        for variant in args.variants:
+        for variant in rows:
             for name, value in base.items():
                 setattr(model.opt, name, value)
-            for name, value in variants[variant].items():
+            for name, value in variants.get(variant, {}).items():
                 setattr(model.opt, name, type(getattr(model.opt, name))(value))
-            us, timers, contacts = step_all(model, states)
+            us, timers, contacts = step_all(model, states, sensors_every_step=variant == EVERY_STEP)
             walls[variant].append(us)
             last[variant] = (timers, contacts)
     print(f"{len(states)} snapshots of {args.strategy} run 0, seed 0; {args.repeats} rounds")
-    for variant in args.variants:
+    for variant in rows:
         timers, contacts = last[variant]
         detail = ", ".join(f"{k.lower()} {v:.1f}" for k, v in timers.items())
         print(

@@ -48,6 +48,18 @@ def test_step_all_times_the_states_it_is_given():
     us, timers, contacts = physics_profile.step_all(model, [state, state], steps=5)
     assert us > 0.0 and contacts == 4.0
     assert set(timers) == set(physics_profile.TIMERS) and timers["POS_COLLISION"] > 0.0
+    # plain mj_step (the sensors in every step) does the same physics
+    us, timers, contacts = physics_profile.step_all(
+        model, [state], steps=5, sensors_every_step=True
+    )
+    assert us > 0.0 and contacts == 4.0 and timers["POS_COLLISION"] > 0.0
+
+
+def test_the_sensors_every_step_row_is_printed_beside_the_variants(capsys):
+    argv = ["--attempts", "1", "--repeats", "1", "--variants", "", "--sensors-every-step"]
+    assert physics_profile.main(argv) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[-2].startswith("as committed ") and out[-1].startswith(physics_profile.EVERY_STEP)
 
 
 def test_sleep_is_profiled_live_with_and_without(capsys):
