@@ -42,16 +42,17 @@ def step_physics(model: mujoco.MjModel, data: mujoco.MjData, n: int) -> None:
 
     A control tick reads the sensors once, after its last physics step, and MuJoCo's sensors are
     outputs that nothing in the dynamics reads: computing them in the steps before (the touch
-    pads, and the post-constraint pass the wrist F/T needs: 6-10 % of a step, at 8d20341) changes
-    no state, so the trajectory is bitwise the same and the last step leaves ``sensordata`` as
-    ``mj_step(model, data, n)`` would. A model whose sensors are already disabled stays so."""
+    pads, and the post-constraint pass the wrist F/T needs: 4 % of a box-emptying step in contact,
+    ``baselines/physics_profile.py --sensors-every-step``) changes no state, so the trajectory is
+    bitwise the same and the last step leaves ``sensordata`` as ``mj_step(model, data, n)``
+    would. A model whose sensors are already disabled stays so."""
     opt = model.opt
     flags = opt.disableflags
     if n > 1 and not flags & _SENSORS_OFF:
-        opt.disableflags = flags | _SENSORS_OFF
         try:
+            opt.disableflags = flags | _SENSORS_OFF
             mujoco.mj_step(model, data, n - 1)
-        finally:
+        finally:  # an interrupt or a MuJoCo error leaves the model's flags as they were
             opt.disableflags = flags
         n = 1
     mujoco.mj_step(model, data, n)
