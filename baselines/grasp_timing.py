@@ -12,8 +12,9 @@ their time budget (no retry could start any more) and, for grasp robustness, the
 ``--set`` is a what-if: ``grasp.NAME=VALUE`` sets an attribute of every robust grasp the
 Tombatossals factory builds (a tuning such as ``REPOSITION_SPEED`` or a keyword argument's
 attribute such as ``release_time`` or ``time_budget``), ``hand.NAME=VALUE`` one of the hand
-(``closing_speed``, ``open_speed``), in this process only; the library's defaults are not
-touched::
+(``closing_speed``, ``open_speed``; set as each robust grasp is built, so it holds for the
+primitives after it in that env too: a release opens at ``open_speed``), in this process only;
+the library's defaults are not touched::
 
     python baselines/grasp_timing.py --set grasp.REPOSITION_SPEED=0.2 --set hand.closing_speed=1.5
 """
