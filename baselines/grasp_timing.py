@@ -162,21 +162,27 @@ def box(seed: int, runs: int, attempts: int, strategies, sets) -> dict:
     out: dict = {}
     for strategy in strategies:
         specs = box_empty.trial_specs(runs, seed, strategies=(strategy,))
-        grasps, removed, delivered, made = [], 0, 0, 0
+        grasps, removed, delivered, made, emptied, simulated = [], 0, 0, 0, 0, 0.0
         for spec in specs:
             with Recorder(sets) as recorder:
                 env, chosen, _ = box_empty.trial_setup(spec)
-                result = empty_box(env, chosen, max_attempts=attempts)
+                result = empty_box(
+                    env, chosen, max_attempts=attempts, max_primitives=box_empty.MAX_PRIMITIVES
+                )
+                simulated += env.unwrapped.plant.time
                 env.close()
             grasps += recorder.close()
             removed += spec["objects"] - result["left_in_box"]
             delivered += result["delivered"]
             made += result["attempts"]
+            emptied += bool(result["emptied"])
         out[strategy] = {
             "runs": len(specs),
+            "emptied": emptied,
             "attempts": made,
             "removed": removed,
             "delivered": delivered,
+            "sim_s": round(simulated, 1),
         }
         out[strategy].update(_grasp_summary(grasps))
         out[strategy]["rows"] = grasps
@@ -224,8 +230,8 @@ def _line(name: str, f: dict) -> str:
         head += f"slowest success {f['success_seconds_max']} s, "
         head += f"{f['successes_after_12_s']} after 12 s; "
     else:
-        head = f"{name}: {f['runs']} run(s), {f['attempts']} attempts, "
-        head += f"{f['removed']} removed, {f['delivered']} delivered; "
+        head = f"{name}: {f['runs']} run(s), {f['emptied']} emptied, {f['attempts']} attempts, "
+        head += f"{f['removed']} removed, {f['delivered']} delivered, {f['sim_s']} sim s; "
     if not f.get("grasps"):
         return head + "no robust grasp"
     shares = ", ".join(f"{p} {100 * v:.0f} %" for p, v in f["phase_share"].items() if v >= 0.01)
@@ -247,7 +253,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--trials", type=int, default=10, help="grasp robustness: per object")
     ap.add_argument("--runs", type=int, default=1, help="box emptying: runs per strategy")
-    ap.add_argument("--attempts", type=int, default=40, help="box emptying: attempts per run")
+    ap.add_argument(
+        "--attempts",
+        type=int,
+        default=40,
+        help=f"box emptying: attempts per run (the experiment's bound: {box_empty.MAX_ATTEMPTS})",
+    )
     ap.add_argument("--strategies", nargs="+", default=list(box_empty.STRATEGIES))
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="WHAT.NAME=V")
     ap.add_argument("--json", type=Path, help="also write the figures there")
