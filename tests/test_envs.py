@@ -247,33 +247,3 @@ def test_box_emptying_lets_resting_objects_sleep_and_never_the_robot(env_id):
         assert not off.unwrapped.sleep and not off.unwrapped.model.opt.enableflags & sleep_flag
     with pytest.raises(ParameterError, match="sleep = 'yes'"):
         gym.make(env_id, sleep="yes")
-
-
-def test_box_emptying_grasps_retry_once_and_the_other_tasks_keep_the_grasps_own():
-    from mp_gym.controllers.robust_grasp import RobustGrasp
-    from mp_gym.errors import ParameterError
-
-    def retries(env_id, **kwargs):
-        env = gym.make(env_id, **kwargs).unwrapped
-        env.reset(seed=0)
-        built = []
-        original = env.factory._grasp
-
-        def grab(s):
-            built.append(original(s))
-            return built[-1]
-
-        env.factory._grasp = grab  # late-bound: the table calls self._grasp
-        env.step({"primitive": 5, "preshape": 2})
-        assert isinstance(built[0], RobustGrasp)
-        return built[0].max_retries
-
-    default = RobustGrasp.__init__.__kwdefaults__["max_retries"]
-    assert retries("BoxEmpty-Tombatossals-v0") == 1
-    assert retries("BoxEmpty-Tombatossals-v0", grasp_retries=default) == default
-    assert retries("GraspRobustness-Tombatossals-v0") == default
-    assert retries("PushPick-Tombatossals-v0") == default
-    with pytest.raises(ParameterError, match="melfa factory has no such option"):
-        gym.make("BoxEmpty-Melfa-v0", grasp_retries=2)
-    with pytest.raises(ParameterError, match="whole number >= 0"):
-        gym.make("BoxEmpty-Tombatossals-v0", grasp_retries=-1)

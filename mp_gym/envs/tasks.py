@@ -64,11 +64,6 @@ class BoxEmptyEnv(PrimitiveEnv):
 
     _episode_state = (*PrimitiveEnv._episode_state, "_delivered")
     SLEEP = True  # most of the box rests while the hand works on one object
-    # In clutter a grasp's own search (the next 4 cm offset after a miss) rarely pays: at b32138c
-    # 465 of 574 random-blind and 567 of 675 blind-exploration grasps ran to the time budget;
-    # with one retry the strategies' next approaches emptied every box of the Sec. 5 protocol in
-    # 28 % less simulated time (baselines/grasp_timing.py; docs/box_emptying.md).
-    GRASP_RETRIES = 1
 
     def __init__(
         self,
