@@ -22,6 +22,7 @@ the library's defaults are not touched::
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import statistics
 import sys
@@ -62,7 +63,8 @@ def _grasp_attribute(name: str) -> bool:
     kept as an attribute of the same name."""
     if isinstance(getattr(RobustGrasp, name, None), int | float):
         return True
-    return name in RobustGrasp.__init__.__code__.co_varnames and name not in ("self", "robot")
+    parameters = inspect.signature(RobustGrasp.__init__).parameters
+    return name in parameters and name not in ("self", "robot", "kwargs")
 
 
 class Recorder:

@@ -115,10 +115,10 @@ class _RawReplay:
     they fell asleep, are part of what the next step does, and no ``mjtState`` holds them.
 
     The hook costs one Python call and one copy of ``ctrl`` per tick and one ``mj_copyData``
-    per ``every`` ticks (5-10 us per tick, about 1 % of a step, at 0fbb670): it times itself
-    (``hook_wall``), and :func:`_episode` leaves that time out of the env side, which would
-    otherwise pay for the benchmark's own recording; the copies are a pool reused step after
-    step (1-14 MB more peak RSS than the state vectors they replaced, at 1991aa0).
+    per ``every`` ticks: it times itself (``hook_wall``), and :func:`_episode` leaves that time
+    out of the env side, which would otherwise pay for the benchmark's own recording; the copies
+    are a pool reused step after step (1-14 MB more peak RSS than the state vectors they
+    replaced, at 1991aa0).
     """
 
     def __init__(self, model, every: int, nstep: int) -> None:
