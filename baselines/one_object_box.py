@@ -18,16 +18,15 @@ import collections
 import json
 import time
 
-import gymnasium as gym
 import numpy as np
 
-import mp_gym  # noqa: F401  (registers the environments)
 from mp_gym.envs.tasks import HOUSEHOLD
+from mp_gym.experiments import box_empty
 from mp_gym.strategies import STRATEGIES, empty_box
 
 
 def run(strategy: str, obj: str, seed: int, attempts: int) -> dict:
-    env = gym.make("BoxEmpty-Tombatossals-v0", objects=(obj,), max_episode_steps=10**7)
+    env = box_empty.make_env(strategy, (obj,))
     env.reset(seed=seed)
     start = time.perf_counter()
     result = empty_box(

@@ -86,9 +86,7 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
 
     if args.at_wall:
-        import gymnasium as gym
-
-        env = gym.make("BoxEmpty-Tombatossals-v0", objects=("marker",), max_episode_steps=10**7)
+        env = box_empty.make_env(args.strategy, ("marker",))
         env.reset(seed=args.env_seed)
         u = env.unwrapped
         u.world.set_object_pose(u.data, "marker", *MARKER_AT_WALL)

@@ -247,3 +247,34 @@ def test_box_emptying_lets_resting_objects_sleep_and_never_the_robot(env_id):
         assert not off.unwrapped.sleep and not off.unwrapped.model.opt.enableflags & sleep_flag
     with pytest.raises(ParameterError, match="sleep = 'yes'"):
         gym.make(env_id, sleep="yes")
+
+
+def test_grasp_retries_reach_the_robust_grasp_and_default_to_its_own():
+    from mp_gym.controllers.robust_grasp import RobustGrasp
+    from mp_gym.errors import ParameterError
+
+    def retries(env_id, **kwargs):
+        env = gym.make(env_id, **kwargs).unwrapped
+        env.reset(seed=0)
+        built = []
+        original = env.factory._grasp
+
+        def grab(s):
+            built.append(original(s))
+            return built[-1]
+
+        env.factory._grasp = grab  # late-bound: the table calls self._grasp
+        env.step({"primitive": 5, "preshape": 2})
+        assert isinstance(built[0], RobustGrasp)
+        return built[0].max_retries
+
+    default = RobustGrasp.__init__.__kwdefaults__["max_retries"]
+    for env_id in ("BoxEmpty-Tombatossals-v0", "GraspRobustness-Tombatossals-v0"):
+        assert retries(env_id) == default
+    assert retries("BoxEmpty-Tombatossals-v0", grasp_retries=1) == 1
+    assert retries("PushPick-Tombatossals-v0", grasp_retries=0) == 0
+    with pytest.raises(ParameterError, match="melfa factory has no such option"):
+        gym.make("BoxEmpty-Melfa-v0", grasp_retries=2)
+    for bad in (-1, 1.5, True, "2"):
+        with pytest.raises(ParameterError, match="whole number >= 0"):
+            gym.make("BoxEmpty-Tombatossals-v0", grasp_retries=bad)

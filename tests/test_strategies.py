@@ -575,3 +575,20 @@ def test_slides_blocked_at_one_place_may_try_again_once_an_object_is_lifted():
         Outcome(touched=True, lifted=True),
     )
     assert blind._slide_plan(box, contact, grasp, top=0.03) is not None
+
+
+def test_the_experiments_env_for_a_strategy_retries_its_grasps_as_it_declares():
+    from mp_gym.experiments import box_empty
+    from mp_gym.strategies import STRATEGIES
+
+    declared = {name: cls.grasp_retries for name, cls in STRATEGIES.items()}
+    assert declared == {"random_blind": None, "blind_exploration": 1, "vision": None}
+    spec = box_empty.trial_specs(1, 0, objects=1)
+    for s in spec:
+        env, strategy, _ = box_empty.trial_setup(s)
+        assert type(strategy).name == s["strategy"]
+        assert env.unwrapped.factory.grasp_retries == declared[s["strategy"]]
+        env.close()
+    env = box_empty.make_env("blind_exploration", ("marker",), grasp_retries=None)
+    assert env.unwrapped.factory.grasp_retries is None  # the caller's word wins
+    env.close()

@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from types import MappingProxyType
 
+import numpy as np
+
 from mp_gym.controllers.grasp import NaiveGrasp
 from mp_gym.controllers.robust_grasp import RobustGrasp
 from mp_gym.embodiments.base import (
@@ -88,6 +90,8 @@ class Factory(BaseFactory):
     Args:
         robot: the robot to execute on (``None``: translate only).
         grasp_controller: ``"robust"`` (Sec. 4.1) or ``"naive"`` (Sec. 5.1's baseline).
+        grasp_retries: how often the robust grasp tries again after a miss or a finger off the
+            object (``RobustGrasp.max_retries``); ``None``: the controller's own (4).
     """
 
     embodiment = SPEC.name
@@ -95,13 +99,25 @@ class Factory(BaseFactory):
     sides = (("thumb",), ("f1", "f2"))
     requires = MappingProxyType({Primitive.SLIDE: "wrist_ft", Primitive.PLACE: "wrist_ft"})
 
-    OPTIONS = ("grasp_controller",)
+    OPTIONS = ("grasp_controller", "grasp_retries")
 
-    def __init__(self, robot=None, *, grasp_controller: str = "robust") -> None:
+    def __init__(
+        self, robot=None, *, grasp_controller: str = "robust", grasp_retries: int | None = None
+    ) -> None:
         super().__init__(robot)
         if grasp_controller not in ("robust", "naive"):
             raise ParameterError(choices(grasp_controller, ["robust", "naive"], "grasp controller"))
+        if grasp_retries is not None and (
+            isinstance(grasp_retries, bool)
+            or not isinstance(grasp_retries, int | np.integer)
+            or grasp_retries < 0
+        ):
+            raise ParameterError(
+                f"grasp_retries = {grasp_retries!r}: expected a whole number >= 0, or None for "
+                "the robust grasp's own"
+            )
         self.grasp_controller = grasp_controller
+        self.grasp_retries = None if grasp_retries is None else int(grasp_retries)
 
     def _build_table(self):
         transport = lambda kind: lambda s: build_transport(self.robot, s, kind)  # noqa: E731
@@ -131,6 +147,8 @@ class Factory(BaseFactory):
         if self.grasp_controller == "naive":
             return NaiveGrasp(self.robot, **kwargs)
         timeout = state.params.get("timeout") or ROBUST_GRASP_TIMEOUT
+        if self.grasp_retries is not None:
+            kwargs["max_retries"] = self.grasp_retries
         return RobustGrasp(
             self.robot, detector=self.detector, time_budget=max(1.0, timeout - 1.0), **kwargs
         )

@@ -85,6 +85,11 @@ class PrimitiveEnv(gym.Env):
             raises ``gymnasium.error.Error``, and ``metadata`` lists only ``"rgb_array"``).
         control_period: seconds per controller tick (a multiple of the 2 ms physics step).
         grasp_controller: Tombatossals only: ``"robust"`` (Sec. 4.1) or ``"naive"`` (Sec. 5.1).
+        grasp_retries: where the factory takes it (Tombatossals): how often the robust grasp
+            tries again within one grasp after a miss or a finger off the object. ``None``: the
+            grasp's own (4). A box-emptying strategy that searches the clutter itself asks for
+            fewer (:attr:`mp_gym.strategies.Strategy.grasp_retries`). A number for a factory
+            without the option is an error.
         primitive_cost: reward subtracted per primitive.
         sensed_preconditions: :meth:`action_masks` also masks the primitives whose hand the
             robot does not have (:attr:`mp_gym.vocabulary.PrimitiveSpec.holding`), as its grasp
@@ -112,6 +117,7 @@ class PrimitiveEnv(gym.Env):
         render_mode: str | None = None,
         control_period: float = CONTROL_PERIOD,
         grasp_controller: str = "robust",
+        grasp_retries: int | None = None,
         primitive_cost: float = 0.01,
         sensed_preconditions: bool = False,
         sleep: bool | None = None,
@@ -140,6 +146,7 @@ class PrimitiveEnv(gym.Env):
             render_mode=render_mode,
             control_period=control_period,
             grasp_controller=grasp_controller,
+            grasp_retries=grasp_retries,
             primitive_cost=primitive_cost,
             sensed_preconditions=sensed_preconditions,
             sleep=sleep,
@@ -148,9 +155,17 @@ class PrimitiveEnv(gym.Env):
         )
         self.embodiment = embodiment
         module = embodiments.module(embodiment)
-        # a factory takes the options it declares (Tombatossals: its two grasp controllers)
+        # a factory takes the options it declares (Tombatossals: its two grasp controllers and
+        # the robust grasp's retries)
         takes = module.Factory.OPTIONS
         options = {"grasp_controller": grasp_controller} if "grasp_controller" in takes else {}
+        if grasp_retries is not None and "grasp_retries" not in takes:
+            raise ParameterError(
+                f"grasp_retries = {grasp_retries!r}: the {embodiment} factory has no such option "
+                f"(it takes {', '.join(takes) or 'none'}); leave it None"
+            )
+        if grasp_retries is not None:
+            options["grasp_retries"] = grasp_retries
         self.observation_mode = observation_mode
         self.render_mode = render_mode
         self.primitive_cost = float(primitive_cost)

@@ -78,20 +78,30 @@ def expected_cost(spec: dict) -> float:
     return _COST.get(spec["strategy"], 1.0) * spec["objects"]
 
 
-def trial_setup(spec: dict, **env_kwargs):
-    """The env (reset) and the strategy of one trial, and the objects' kinds in the box;
-    ``env_kwargs`` go to the env (a profile's ``sleep=False``)."""
+def make_env(strategy: str, objects, **env_kwargs):
+    """``BoxEmpty-Tombatossals-v0`` holding ``objects`` for a run of ``strategy``: its grasps
+    retry as the strategy declares (:attr:`mp_gym.strategies.Strategy.grasp_retries`), unless
+    ``env_kwargs`` (the env's other arguments) say otherwise."""
     import gymnasium as gym
 
     import mp_gym  # noqa: F401  (registers the environments)
+    from mp_gym.strategies import STRATEGIES as CLASSES
+
+    env_kwargs.setdefault("grasp_retries", CLASSES[strategy].grasp_retries)
+    return gym.make(
+        "BoxEmpty-Tombatossals-v0", objects=tuple(objects), max_episode_steps=10**7, **env_kwargs
+    )
+
+
+def trial_setup(spec: dict, **env_kwargs):
+    """The env (reset) and the strategy of one trial, and the objects' kinds in the box;
+    ``env_kwargs`` go to the env (a profile's ``sleep=False``)."""
     from mp_gym.envs.tasks import HOUSEHOLD
     from mp_gym.strategies import STRATEGIES as CLASSES
 
     rng = np.random.default_rng(spec["object_seed"])
     objects = tuple(rng.choice(HOUSEHOLD, size=spec["objects"], replace=False).tolist())
-    env = gym.make(
-        "BoxEmpty-Tombatossals-v0", objects=objects, max_episode_steps=10**7, **env_kwargs
-    )
+    env = make_env(spec["strategy"], objects, **env_kwargs)
     env.reset(seed=spec["seed"])
     strategy = CLASSES[spec["strategy"]](np.random.default_rng(spec["strategy_seed"]))
     return env, strategy, objects

@@ -16,6 +16,10 @@ class Strategy:
     ``name`` is its key in :data:`mp_gym.strategies.STRATEGIES` and its seed stream's."""
 
     name = ""
+    #: How often each of the strategy's robust grasps tries again after a miss or a finger off
+    #: the object (the env's ``grasp_retries``, which the experiments' env for the strategy is
+    #: made with: :func:`mp_gym.experiments.box_empty.make_env`); None: the grasp's own.
+    grasp_retries: int | None = None
 
     def __init__(self, rng: np.random.Generator | int | np.random.SeedSequence) -> None:
         #: the strategy's own generator: the one given, or the ``strategy.<name>`` stream of a

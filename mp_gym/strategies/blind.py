@@ -114,6 +114,12 @@ class BlindExploration(Strategy):
     """
 
     name = "blind_exploration"
+    # Its approaches lie over a contact and its own retries there turn the roll, so the grasp's
+    # search after a miss (the next 4 cm offset) only meets neighbours and walls: with the
+    # grasp's 4 retries 567 of its 675 grasps in the Sec. 5 protocol ran to the 24 s budget, with
+    # one its boxes emptied in less simulated time on each seed measured (docs/box_emptying.md).
+    # Random blind keeps the grasp's own: the search around a random point is what finds there.
+    grasp_retries = 1
 
     def __init__(
         self,
