@@ -67,11 +67,11 @@ def trial_specs(
     return specs
 
 
-#: Worker seconds of a run per object (measured: the mean run of 5 objects in
-#: baselines/results/box_empty_sec5/, at 92a5672, took random blind 25.1 s, blind exploration
-#: 38.7 s, vision 6.7 s): the runner starts the long runs first so that no worker is left with a
-#: blind run at the end while the other idles.
-_COST = {"random_blind": 5.0, "blind_exploration": 7.7, "vision": 1.3}
+#: Worker seconds of a run per object (measured: the mean run of 5 objects of
+#: `mp-gym experiment all --workers 2` at 503f7b9, AMD EPYC, took random blind 28.0 s, blind
+#: exploration 23.9 s, vision 8.4 s): the runner starts the long runs first so that no worker
+#: is left with a blind run at the end while the other idles.
+_COST = {"random_blind": 5.6, "blind_exploration": 4.8, "vision": 1.7}
 
 
 def expected_cost(spec: dict) -> float:
