@@ -582,7 +582,7 @@ def test_the_experiments_env_for_a_strategy_retries_its_grasps_as_it_declares():
     from mp_gym.strategies import STRATEGIES
 
     declared = {name: cls.grasp_retries for name, cls in STRATEGIES.items()}
-    assert declared == {"random_blind": None, "blind_exploration": 1, "vision": None}
+    assert declared == {"random_blind": 2, "blind_exploration": 1, "vision": None}
     spec = box_empty.trial_specs(1, 0, objects=1)
     for s in spec:
         env, strategy, _ = box_empty.trial_setup(s)

@@ -50,6 +50,11 @@ class RandomBlind(Strategy):
     before every grasp spent 76 of 102 attempts on drags with a speaker in the middle)."""
 
     name = "random_blind"
+    # The grasp's search around a random point is what finds an object there, but its last two
+    # retries rarely do: over seeds 0-3 of the Sec. 5 protocol 2 retries instead of 4 emptied
+    # every box in 29 % less simulated time (less on every seed), 182 of 200 delivered against
+    # 185; 1 retry left a box unemptied on seed 1 (docs/box_emptying.md).
+    grasp_retries = 2
 
     def __init__(self, rng, *, stir_after: int = 8, drags: int = 3) -> None:
         super().__init__(rng)
@@ -118,7 +123,6 @@ class BlindExploration(Strategy):
     # search after a miss (the next 4 cm offset) only meets neighbours and walls: with the
     # grasp's 4 retries 567 of its 675 grasps in the Sec. 5 protocol ran to the 24 s budget, with
     # one its boxes emptied in less simulated time on each seed measured (docs/box_emptying.md).
-    # Random blind keeps the grasp's own: the search around a random point is what finds there.
     grasp_retries = 1
 
     def __init__(
