@@ -218,8 +218,8 @@ def test_longest_first_results_in_spec_order(canned):
     assert list(summary["conditions"]) == list(grasp_robustness.CONDITIONS)
     specs = box_empty.trial_specs(1, 0)
     order = runner._schedule(box_empty, specs)
-    # the longest runs per object first (box_empty._COST: random blind's, measured)
-    assert [specs[i]["strategy"] for i in order] == ["random_blind", "blind_exploration", "vision"]
+    # the longest runs per object first (box_empty._COST: blind exploration's, measured)
+    assert [specs[i]["strategy"] for i in order] == ["blind_exploration", "random_blind", "vision"]
     reverse = list(range(len(specs)))[::-1]
     results, seconds = runner._pool_map(_canned_box_trial, specs, reverse, 1, False, "t")
     assert [r["strategy"] for r in results] == [s["strategy"] for s in specs]

@@ -68,10 +68,10 @@ def trial_specs(
 
 
 #: Worker seconds of a run per object (measured: the mean run of 5 objects of
-#: `mp-gym experiment all --workers 2` at 503f7b9, AMD EPYC, took random blind 28.0 s, blind
-#: exploration 23.9 s, vision 8.4 s): the runner starts the long runs first so that no worker
+#: `mp-gym experiment all --workers 2` at d78414f, AMD EPYC, took random blind 23.4 s, blind
+#: exploration 24.4 s, vision 7.1 s): the runner starts the long runs first so that no worker
 #: is left with a blind run at the end while the other idles.
-_COST = {"random_blind": 5.6, "blind_exploration": 4.8, "vision": 1.7}
+_COST = {"random_blind": 4.7, "blind_exploration": 4.9, "vision": 1.4}
 
 
 def expected_cost(spec: dict) -> float:
