@@ -24,7 +24,7 @@ class Task:
 TASKS = {
     # BoxEmpty: 150 primitives, the bound the learning results stand on. The experiments set
     # their own (box_empty.MAX_PRIMITIVES): their vision runs took a median of 186 primitives,
-    # looks, slides and drags included (baselines/results/box_empty.trials.jsonl at 17d11d1)
+    # looks, slides and drags included (baselines/results/box_empty.trials.jsonl, d78414f)
     "BoxEmpty": Task("mp_gym.envs.tasks:BoxEmptyEnv", 150, "box_empty"),
     "GraspRobustness": Task("mp_gym.envs.tasks:GraspRobustnessEnv", 8, "grasp_robustness"),
     "PushPick": Task("mp_gym.envs.tasks:PushPickEnv", 20, "push_pick"),
