@@ -220,7 +220,7 @@ def _grasp_summary(grasps: list[dict]) -> dict:
         "at_budget": sum(g["at_budget"] for g in grasps),
         "held": sum(g["held"] for g in grasps),
         "per_held_if_stopped_at": {
-            b: _per_held(grasps, b) for b in BUDGETS if _per_held(grasps, b) is not None
+            b: v for b in BUDGETS if (v := _per_held(grasps, b)) is not None
         },
         "phase_share": {p: round(s / total, 3) for p, s in phases.most_common()},
     }
