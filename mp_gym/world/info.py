@@ -40,11 +40,12 @@ class Region:
         self, point: Sequence[float], margin: float = 0.0, *, xy_only: bool = False
     ) -> bool:
         """Whether ``point`` lies inside the region shrunk by ``margin`` on every side."""
-        p = np.asarray(point, dtype=float)
-        lo = np.asarray(self.lower) + margin
-        hi = np.asarray(self.upper) - margin
-        k = 2 if xy_only else 3
-        return bool(np.all(p[:k] >= lo[:k]) and np.all(p[:k] <= hi[:k]))
+        # plain floats: the referee asks this of every object after every step, and two or three
+        # comparisons cost less than building arrays for them (the same float sums and tests)
+        lower, upper, m = self.lower, self.upper, float(margin)
+        return all(
+            lower[i] + m <= float(point[i]) <= upper[i] - m for i in range(2 if xy_only else 3)
+        )
 
 
 @dataclass(frozen=True)
