@@ -53,7 +53,8 @@ class RandomBlind(Strategy):
     # The grasp's search around a random point is what finds an object there, but its last two
     # retries rarely do: over seeds 0-3 of the Sec. 5 protocol 2 retries instead of 4 emptied
     # every box in 29 % less simulated time (less on every seed), 182 of 200 delivered against
-    # 185; 1 retry left a box unemptied on seed 1 (docs/box_emptying.md).
+    # 185; 1 retry left a box unemptied on seed 1. On seed 4 it leaves 2 of 10 boxes, 4 retries
+    # 1 (a marker along a wall its draws never reach: docs/box_emptying.md).
     grasp_retries = 2
 
     def __init__(self, rng, *, stir_after: int = 8, drags: int = 3) -> None:
@@ -122,7 +123,8 @@ class BlindExploration(Strategy):
     # Its approaches lie over a contact and its own retries there turn the roll, so the grasp's
     # search after a miss (the next 4 cm offset) only meets neighbours and walls: with the
     # grasp's 4 retries 567 of its 675 grasps in the Sec. 5 protocol ran to the 24 s budget, with
-    # one its boxes emptied in less simulated time on each seed measured (docs/box_emptying.md).
+    # one its boxes emptied in less simulated time on each of seeds 0-2; on seed 4 one retry left
+    # 1 box of 10 that 4 emptied, too few to choose by (docs/box_emptying.md).
     grasp_retries = 1
 
     def __init__(
