@@ -237,7 +237,7 @@ class RobustGrasp(GraspBase):
             max(float(np.dot(centres[f] - pos, rot[:, 2])) for f in side)
             for side in self.detector.sides
         ]
-        return float(np.mean(reach))
+        return sum(reach) / len(reach)  # np.mean's sum for fewer than 8 values, in plain floats
 
     def _lateral(self, point: np.ndarray) -> np.ndarray:
         """The part of ``point - tcp`` across the approach axis (world)."""

@@ -232,6 +232,8 @@ class Hand:
             )
             for f in spec.fingers
         ]
+        # and as slices where contiguous and in order (the same rows in the same order, unindexed)
+        self._pad_rows = [(as_index(ids), len(ids)) for ids in self._pad_site_ids]
         self.reset()
 
     # -- set-up helpers ---------------------------------------------------------------------------
@@ -553,9 +555,10 @@ class Hand:
     def pad_centres(self) -> dict[str, np.ndarray]:
         """World position (m) of each finger's pad: the mean of its touch sites."""
         xpos = self.data.site_xpos
+        # np.mean's own sum and division without its Python wrapper (robust grasps ask every tick)
         return {
-            f.name: xpos[sites].mean(axis=0)
-            for f, sites in zip(self.spec.fingers, self._pad_site_ids, strict=True)
+            name: np.add.reduce(xpos[rows], axis=0) / n
+            for name, (rows, n) in zip(self._finger_names, self._pad_rows, strict=True)
         }
 
     def aperture_range(self, preshape: Preshape | str = Preshape.OPEN) -> tuple[float, float]:

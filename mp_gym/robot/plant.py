@@ -4,12 +4,13 @@ physics steps, and hardware faults read from MuJoCo's own warning counters.
 MuJoCo resets the data by itself when the accelerations diverge (BADQACC) and goes on as if
 nothing happened; the plant keeps its own clock and compares the warning counters after every
 control tick, so such a silent reset ends the primitive with ``hardware_failure`` instead of
-being mistaken for progress.
+being mistaken for progress. The counters are the whole watch: every ``mj_step`` checks qpos,
+qvel and qacc (``mj_checkPos``/``Vel``/``Acc``: a NaN or a value past ``mjMAXVAL`` warns), so a
+non-finite state never goes on without its warning.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import ClassVar
 
@@ -53,7 +54,6 @@ class RobotPlant:
         # cheap per-tick test; the fault counters are read one by one only when it changed.
         self._warnings = robot.data.warning.number
         self._seen = b""
-        self._qacc = robot.data.qacc
         self._nstep = robot.physics_steps_per_tick
         self._tick_time = self._nstep * robot.model.opt.timestep
         self.reset()
@@ -86,10 +86,6 @@ class RobotPlant:
                 if np.any(counts != self._counts):
                     which = int(_WARNING_IDS[np.argmax(counts != self._counts)])
                     self._fault = FAULT_WARNINGS[which]
-            # qacc @ qacc is finite exactly when every entry is (a square overflows only far
-            # beyond mjMAXVAL, where MuJoCo has already warned BADQACC)
-            if self._fault is None and not math.isfinite(self._qacc @ self._qacc):
-                self._fault = "non-finite accelerations"
         for hook in self.step_hooks:
             hook(self)
 
