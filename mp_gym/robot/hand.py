@@ -224,16 +224,9 @@ class Hand:
         self.openings = 0
         #: filters of the ``finger_forces`` reading, called ``fn(forces)`` (:class:`ReadFilters`)
         self.read_filters = ReadFilters(("finger_forces",))
-        sensor = mujoco.mjtObj.mjOBJ_SENSOR
-        self._pad_site_ids = [
-            np.array(
-                [model.sensor_objid[name_id(model, sensor, n)] for n in f.touch_sensors],
-                dtype=np.intp,
-            )
-            for f in spec.fingers
-        ]
-        # and as slices where contiguous and in order (the same rows in the same order, unindexed)
-        self._pad_rows = [(as_index(ids), len(ids)) for ids in self._pad_site_ids]
+        # each finger's pad sites as slices where contiguous and in order (the same rows in the
+        # same order, unindexed), for pad_centres
+        self._pad_rows = [(as_index(sites), len(sites)) for sites in self._touch_sites]
         self.reset()
 
     # -- set-up helpers ---------------------------------------------------------------------------
