@@ -19,6 +19,7 @@ Timings on a shared machine are noisy: the figures are medians over repeats.
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import json
 import os
@@ -479,9 +480,14 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
 def main(argv=None) -> int:
     import argparse
 
+    from mp_gym.errors import MpGymError
+
     parser = argparse.ArgumentParser(prog="mp-gym bench", description=__doc__.splitlines()[0])
     add_arguments(parser)
-    return run_from_args(parser.parse_args(argv))
+    try:
+        return run_from_args(parser.parse_args(argv))
+    except MpGymError as exc:
+        parser.error(str(exc))
 
 
 def add_arguments(parser) -> None:
@@ -523,7 +529,55 @@ def add_arguments(parser) -> None:
     )
 
 
+def _checked(args) -> dict[str, Any] | None:
+    """Every argument checked before the first env runs, so that a bad one costs nothing (not
+    a benchmark's minutes, then its figures); returns ``--before``'s document."""
+    from mp_gym.errors import MpGymError
+    from mp_gym.experiments import experiment
+    from mp_gym.outputs import check_output_file
+
+    if args.repeats < 1:
+        raise MpGymError(f"--repeats must be at least 1, got {args.repeats}")
+    if args.experiment:
+        # an unknown name is an error; a module that is not there skips (bench_experiment)
+        with contextlib.suppress(ImportError):
+            experiment(args.experiment)
+        if args.trials < 1:
+            raise MpGymError(f"--trials must be at least 1, got {args.trials}")
+    check_output_file(args.json, "--json", (".json",))
+    if args.md:
+        check_output_file(args.md, "--md", (".md", ".markdown"))
+    if not args.before:
+        return None
+    wanted = "give a bench.json that mp-gym bench wrote"
+    try:
+        before = json.loads(Path(args.before).read_text())
+    except OSError as exc:
+        raise MpGymError(
+            f"--before {args.before}: cannot read it ({exc.strerror or exc}); {wanted}"
+        ) from None
+    except ValueError as exc:  # not UTF-8, or not JSON
+        raise MpGymError(f"--before {args.before}: not JSON ({exc}); {wanted}") from None
+    envs = before.get("envs") if isinstance(before, dict) else None
+    if not (
+        isinstance(envs, list)
+        and all(
+            isinstance(e, dict)
+            and isinstance(e.get("env_id"), str)
+            and isinstance(e.get("ratio"), (int, float))
+            for e in envs
+        )
+        and all(isinstance(before.get(k, {}), dict) for k in ("machine", "settings"))
+    ):
+        raise MpGymError(
+            f"--before {args.before}: not a bench result (a list of envs, each with its env_id "
+            f"and ratio); {wanted}"
+        )
+    return before
+
+
 def run_from_args(args) -> int:
+    before = _checked(args)
     result = run_bench(
         args.env,
         repeats=args.repeats,
@@ -538,7 +592,6 @@ def run_from_args(args) -> int:
     path.write_text(json.dumps(result, indent=2) + "\n")
     print(f"wrote {path}")
     if args.md:
-        before = json.loads(Path(args.before).read_text()) if args.before else None
         md = Path(args.md)
         md.parent.mkdir(parents=True, exist_ok=True)
         md.write_text(to_markdown(result, before))

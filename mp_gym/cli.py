@@ -13,6 +13,7 @@ import sys
 from collections.abc import Sequence
 
 from mp_gym.errors import ASMError, MpGymError, TranslationError
+from mp_gym.outputs import check_out_dir, check_output_file
 
 EXIT_OK, EXIT_FAILURE, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -114,34 +115,6 @@ def _parse_set(values: list[str]) -> dict[str, tuple[float, float, float]]:
 VIDEO_SUFFIXES = (".mp4", ".mkv", ".mov", ".webm", ".avi")
 
 
-def check_output_file(path: str, flag: str, suffixes: Sequence[str]) -> None:
-    """Raise :class:`MpGymError` unless ``path`` ends in one of ``suffixes`` and can be written
-    (its folder made, a probe file written there): before anything runs, so a bad path costs
-    nothing."""
-    import tempfile
-    from pathlib import Path
-
-    target = Path(path)
-    if target.suffix.lower() not in suffixes:
-        raise MpGymError(
-            f"{flag} {path}: unknown file type {target.suffix or '(no suffix)'!r}; "
-            f"valid: a path ending {', '.join(suffixes)}"
-        )
-    if target.is_dir():
-        raise MpGymError(f"{flag} {path}: is a directory, not a file")
-    for ancestor in target.absolute().parents:
-        if ancestor.exists() and not ancestor.is_dir():
-            raise MpGymError(f"{flag} {path}: lies under {ancestor}, which is a file")
-    try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=target.parent):
-            pass
-    except OSError as exc:
-        raise MpGymError(
-            f"{flag} {path}: cannot write there ({exc.strerror or exc}); give a writable path"
-        ) from None
-
-
 def _cmd_run(args: argparse.Namespace) -> int:
     from mp_gym.rollout import run_asm
 
@@ -210,7 +183,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
     import shlex
 
     from mp_gym.experiments import names
-    from mp_gym.experiments.runner import check_out_dir, run_experiment
+    from mp_gym.experiments.runner import run_experiment
 
     targets = names() if args.name == "all" else (args.name,)
     if args.embodiment is not None and targets != ("grasp-robustness",):

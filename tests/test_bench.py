@@ -60,3 +60,47 @@ def test_the_recorders_own_time_is_left_out_of_the_env_side():
         # the step's wall time less 10 s per tick: below zero by nearly all of it (a step
         # itself takes well under 10 s)
         assert wall < -10.0 * (ticks - 1)
+
+
+def test_bad_arguments_are_refused_before_any_env_runs(tmp_path, capsys):
+    """Each bad argument is named with what would be right, before the first env is benched (a
+    run takes minutes, and used to end in an internal error, its figures lost)."""
+    not_bench = tmp_path / "sec5.json"
+    not_bench.write_text('{"experiments": {}}')
+    broken = tmp_path / "broken.json"
+    broken.write_text("{")
+    (tmp_path / "a_file").write_text("")
+    cases = [
+        (["--repeats", "0"], "--repeats must be at least 1, got 0"),
+        (["--repeats", "-1"], "--repeats must be at least 1, got -1"),
+        (["--experiment", "nosuch"], "unknown experiment 'nosuch'; valid: grasp-robustness"),
+        (["--experiment", "grasp-robustness", "--trials", "0"], "--trials must be at least 1"),
+        (["--json", str(tmp_path / "a_file" / "b.json")], "which is a file"),
+        (["--json", str(tmp_path / "b.txt")], "unknown file type '.txt'"),
+        (["--md", str(tmp_path)], "unknown file type"),
+        (["--before", str(tmp_path / "missing.json")], "cannot read it"),
+        (["--before", str(broken)], "not JSON"),
+        (["--before", str(not_bench)], "not a bench result"),
+    ]
+    for extra, message in cases:
+        out = tmp_path / "bench.json"
+        argv = ["bench", "--env", "GraspRobustness-Melfa-v0", "--experiment", "", "--json"]
+        argv += [str(out), "--md", "", *extra]
+        assert main(argv) == 2, extra
+        err = capsys.readouterr().err
+        assert message in err, (extra, err)
+        assert "steps/s" not in err  # no env ran (it prints its ratio and steps/s)
+        assert not out.exists()
+
+
+def test_before_is_read_before_the_new_result_replaces_it(tmp_path):
+    """``--before`` may name the very file ``--json`` overwrites: the comparison is with the
+    earlier run, not with itself."""
+    out, md = tmp_path / "bench.json", tmp_path / "BENCHMARKS.md"
+    earlier = {"envs": [{"env_id": "GraspRobustness-Melfa-v0", "ratio": 0.123}]}
+    out.write_text(json.dumps(earlier))
+    argv = ["bench", "--env", "GraspRobustness-Melfa-v0", "--repeats", "1", "--experiment", ""]
+    argv += ["--in-process", "--json", str(out), "--md", str(md), "--before", str(out)]
+    assert main(argv) == 0
+    row = next(line for line in md.read_text().splitlines() if "GraspRobustness-Melfa" in line)
+    assert "| 0.12 |" in row

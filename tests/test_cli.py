@@ -207,6 +207,15 @@ def test_workers_are_capped_at_the_cores_and_the_trials():
     assert summary["provenance"]["workers"] <= min(os.cpu_count() or 1, 2)
 
 
+def test_experiment_refuses_fewer_than_one_worker(tmp_path, capsys):
+    """0 or -2 workers are a mistake, not a request for 1: refused before any trial runs."""
+    for workers in ("0", "-2"):
+        argv = ["experiment", "cross-embodiment", "--trials", "1", "--workers", workers]
+        assert main([*argv, "--out", str(tmp_path / workers)]) == 2
+        assert f"--workers must be at least 1, got {workers}" in capsys.readouterr().err
+        assert not list((tmp_path / workers).glob("*.json"))
+
+
 def test_run_names_an_invalid_plans_line_once(tmp_path, capsys):
     bad = tmp_path / "bad.xml"
     bad.write_text('<statemachine name="t">\n<state name="a" type="grap"/>\n</statemachine>')

@@ -12,6 +12,7 @@ import pytest
 from test_provenance import KEYS as PROVENANCE  # the issue's list of provenance keys
 
 from mp_gym.cli import main
+from mp_gym import outputs
 from mp_gym.errors import MpGymError, UnknownNameError
 from mp_gym.experiments import box_empty, cross_embodiment, grasp_robustness, runner
 from mp_gym.experiments.runner import run_experiment
@@ -389,14 +390,14 @@ def test_resume_refuses_trials_of_other_code(canned, tmp_path, monkeypatch, caps
 
 def _unwritable(monkeypatch, path):
     """Writing into ``path`` fails, as it does on a read-only file system (even for root)."""
-    real = runner.tempfile.TemporaryFile
+    real = outputs.tempfile.TemporaryFile
 
     def temporary_file(*args, dir=None, **kwargs):
         if str(dir) == str(path):
             raise PermissionError(13, "Permission denied")
         return real(*args, dir=dir, **kwargs)
 
-    monkeypatch.setattr(runner.tempfile, "TemporaryFile", temporary_file)
+    monkeypatch.setattr(outputs.tempfile, "TemporaryFile", temporary_file)
 
 
 @pytest.mark.parametrize("case", ["file", "under a file", "not writable", "json is a folder"])

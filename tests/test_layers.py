@@ -22,6 +22,7 @@ MAY_IMPORT = {
     # the ground: no physics, no project rooms but errors
     "errors": set(),
     "paths": set(),
+    "outputs": {"errors"},  # where a command writes, checked before it runs
     "geometry": set(),
     "seeding": {"errors"},
     "provenance": {"seeding"},
@@ -81,12 +82,13 @@ MAY_IMPORT = {
         "embodiments",
         "envs",
         "errors",
+        "outputs",
         "paths",
         "provenance",
         "rollout",
         "strategies",
     },
-    "bench": {"envs", "experiments", "mujoco", "provenance", "robot"},
+    "bench": {"envs", "errors", "experiments", "mujoco", "outputs", "provenance", "robot"},
     "draw": {"asm", "errors", "recording", "vocabulary"},
     "reference": {"embodiments", "envs", "wrappers"},
     "cli": {
@@ -97,6 +99,7 @@ MAY_IMPORT = {
         "envs",
         "errors",
         "experiments",
+        "outputs",
         "paths",
         "provenance",
         "recording",

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -24,6 +23,7 @@ from types import ModuleType
 
 from mp_gym.errors import MpGymError
 from mp_gym.experiments import experiment
+from mp_gym.outputs import check_out_dir
 
 
 def parse_seeds(text: str) -> list[int]:
@@ -57,30 +57,6 @@ def _resolve_seeds(seed: int | None, seeds: Sequence[int] | str | None) -> list[
     if isinstance(seeds, str):
         return parse_seeds(seeds)
     return _checked_seeds(list(seeds))
-
-
-def check_out_dir(out: str | os.PathLike, name: str | None = None) -> Path:
-    """Make ``out`` (a directory) and write a probe file in it, or raise :class:`MpGymError`
-    naming what is wrong; runs before any trial so that a bad ``--out`` costs nothing (a
-    permission check alone passes for root on a read-only or virtual file system)."""
-    path = Path(out)
-    for ancestor in (path, *path.absolute().parents):
-        if ancestor.exists() and not ancestor.is_dir():
-            where = "is a file" if ancestor == path else f"lies under {ancestor}, which is a file"
-            raise MpGymError(f"--out {path}: {where}, not a directory")
-    if name is not None:
-        target = path / f"{name.replace('-', '_')}.json"
-        if target.is_dir():
-            raise MpGymError(f"--out {path}: {target} is a directory, not a file")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=path):
-            pass
-    except OSError as exc:
-        raise MpGymError(
-            f"--out {path}: cannot write there ({exc.strerror or exc}); give a writable directory"
-        ) from None
-    return path
 
 
 def _check_distinct(specs: Sequence[dict]) -> None:
@@ -292,6 +268,8 @@ def run_experiment(
     n = module.DEFAULT_TRIALS if trials is None else int(trials)
     if n < 1:
         raise MpGymError(f"--trials must be at least 1, got {n}")
+    if workers is not None and int(workers) < 1:
+        raise MpGymError(f"--workers must be at least 1, got {workers}")
     seed_values = _resolve_seeds(seed, seeds)
     if backend not in ("local", "ray"):
         raise MpGymError(f"unknown backend '{backend}'; valid: local, ray")
@@ -344,7 +322,7 @@ def run_experiment(
     order = [i for i in _schedule(module, specs) if i not in skip]
     cores = os.cpu_count() or 1
     # never more processes than trials or cores: more only share the same cores
-    workers = min(cores if workers is None else max(1, int(workers)), cores, max(1, len(order)))
+    workers = min(cores if workers is None else int(workers), cores, max(1, len(order)))
     origin["workers"] = workers if backend == "local" else "ray"
     log = None
     if journal is not None:
