@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from test_provenance import KEYS as PROVENANCE  # the list of provenance keys
 
-from mp_gym.cli import main
 from mp_gym import outputs
+from mp_gym.cli import main
 from mp_gym.errors import MpGymError, UnknownNameError
 from mp_gym.experiments import box_empty, cross_embodiment, grasp_robustness, runner
 from mp_gym.experiments.runner import run_experiment
