@@ -12,7 +12,11 @@ For every registered env, in its own process (so that its peak RSS is its own):
   ``mj_step`` of the same model replays the same physics from each snapshot, the recorded
   controls set tick by tick, and only the ``mj_step`` calls are timed (``replay_exact``: the
   replay reproduced the env's states bitwise, so both sides did the same physics work);
-- their ratio per repeat (env and raw measured back to back in one process), and its median.
+- their ratio per repeat (env and raw measured back to back in one process), and its median;
+- ``python_us_per_tick``: what is not physics in ``env.step``, per control tick: the step calls'
+  wall time less the time MuJoCo's own step timer (``mjTIMER_STEP``) counted in them, over the
+  ticks. ``python_us_per_tick_at_goal`` is what a ratio of :data:`GOAL` leaves for it: raw
+  physics per tick times ``1 / GOAL - 1``.
 
 Timings on a shared machine are noisy: the figures are medians over repeats.
 """
@@ -39,6 +43,8 @@ from mp_gym.robot.spec import CONTROL_PERIOD
 
 #: Control ticks between two state snapshots of the raw replay.
 SNAPSHOT_EVERY = 20
+#: The ratio every env is meant to reach (the project's goal, ``BENCHMARKS.md``).
+GOAL = 0.9
 #: The top-level keys of a benchmark's JSON document (the smoke test checks them).
 JSON_KEYS = ("machine", "settings", "envs", "experiments")
 ENV_KEYS = (
@@ -50,6 +56,8 @@ ENV_KEYS = (
     "physics_steps",
     "primitives_per_s",
     "sim_s_per_wall_s",
+    "python_us_per_tick",
+    "python_us_per_tick_at_goal",
     "primitives",
     "make_s",
     "reset_s",
@@ -180,26 +188,32 @@ class _RawReplay:
         self.ticks = 0
 
 
-def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, int, float]]:
-    """Reset with ``seed`` and run the scripted sequence: (primitive, steps, wall) per step.
+def _episode(env, seed: int, raw: _RawReplay | None = None) -> list[tuple[str, int, float, float]]:
+    """Reset with ``seed`` and run the scripted sequence: (primitive, steps, wall, physics wall)
+    per step, the last as MuJoCo's step timer counted it.
 
     With ``raw``, its replay runs right after each step: env and raw timed back to back, so
     that a load change on a shared machine hits both alike; the step's wall time is without the
     recorder's own (``raw.hook_wall``)."""
+    import mujoco
+
     _, info = env.reset(seed=seed)
     plant = env.unwrapped.plant
+    step_timer = plant.robot.data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)]
     if raw is not None:
         plant.step_hooks.append(raw)
     records = []
     try:
         for action in scripted_actions(env, info):
             recording = raw.hook_wall if raw is not None else 0.0
+            physics = step_timer.duration
             t0 = time.perf_counter()
             _, _, _, _, info = env.step(action)
             wall = time.perf_counter() - t0
+            physics = step_timer.duration - physics
             if raw is not None:
                 wall -= raw.hook_wall - recording
-            records.append((info["primitive"], int(info["physics_steps"]), wall))
+            records.append((info["primitive"], int(info["physics_steps"]), wall, physics))
             if raw is not None:
                 raw.replay()
     finally:
@@ -239,17 +253,18 @@ def bench_env(
     ratios, env_rates, raw_rates = [], [], []
     per_type: dict[str, list[float]] = defaultdict(list)
     per_type_steps: dict[str, list[int]] = defaultdict(list)
-    total_steps, total_wall, total_primitives = 0, 0.0, 0
+    total_steps, total_wall, total_physics, total_primitives = 0, 0.0, 0.0, 0
+    raw_steps, raw_wall = 0, 0.0
     deterministic = True
     exact = True
     for r in range(repeats):
         raw = _RawReplay(model, SNAPSHOT_EVERY, nstep)
         records = _episode(env, seed + r, raw)
         if r == 0:
-            deterministic = [s for _, s, _ in records] == [s for _, s, _ in warm]
-        steps = sum(s for _, s, _ in records)
-        wall = sum(w for _, _, w in records)
-        for primitive, s, w in records:
+            deterministic = [r[1] for r in records] == [r[1] for r in warm]
+        steps = sum(r[1] for r in records)
+        wall = sum(r[2] for r in records)
+        for primitive, s, w, _ in records:
             per_type[primitive].append(w)
             per_type_steps[primitive].append(s)
         exact = exact and raw.exact
@@ -260,8 +275,13 @@ def bench_env(
         ratios.append(env_rate / raw_rate if raw_rate > 0 else 0.0)
         total_steps += steps
         total_wall += wall
+        total_physics += sum(r[3] for r in records)
         total_primitives += len(records)
+        raw_steps += raw.steps
+        raw_wall += raw.wall
     env.close()
+    ticks = total_steps / nstep
+    raw_tick = raw_wall / raw_steps * nstep if raw_steps else 0.0
     return {
         "env_id": env_id,
         "ratio": round(statistics.median(ratios), 3),
@@ -274,6 +294,10 @@ def bench_env(
         "sim_s_per_wall_s": round(total_steps * model.opt.timestep / total_wall, 1)
         if total_wall
         else 0.0,
+        "python_us_per_tick": round(1e6 * (total_wall - total_physics) / ticks, 1)
+        if ticks
+        else 0.0,
+        "python_us_per_tick_at_goal": round(1e6 * raw_tick * (1.0 / GOAL - 1.0), 1),
         "primitives": {
             p: {
                 "count": len(w),
@@ -431,14 +455,20 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
         f"replayed from the env's own states (snapshots every {s['snapshot_every_ticks']} "
         "control ticks, the env's controls replayed tick by tick: the same physics, bitwise); "
         f"median over {s['repeats']} repeats, each pair measured "
-        "back to back in one process per env. Goal 0.9, floor 0.83. Control period "
+        f"back to back in one process per env. Goal {GOAL:g}. Control period "
         f"{1e3 * s.get('control_period_s', CONTROL_PERIOD):g} ms (the controllers' tick; "
         "physics 2 ms).",
+        "",
+        "**Python us/tick** = the step calls' wall time less what MuJoCo's own step timer "
+        "counted in them, per control tick: the controllers, conditions, translation and "
+        f"observations; **at {GOAL:g}** = what a ratio of {GOAL:g} leaves for it (raw physics "
+        f"per tick x {1.0 / GOAL - 1.0:.3f}).",
         "",
     ]
     head = (
         "| env | ratio | "
         + ("before | " if old else "")
+        + f"Python us/tick | at {GOAL:g} | "
         + "env steps/s | raw steps/s | primitives/s | sim s / wall s | make s | reset s | "
         + "peak RSS MB |"
     )
@@ -448,7 +478,9 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
             f"{old[e['env_id']]['ratio']:.2f} | " if e["env_id"] in old else ("- | " if old else "")
         )
         lines.append(
-            f"| {e['env_id']} | {e['ratio']:.2f} | {prev}{e['env_steps_per_s']} | "
+            f"| {e['env_id']} | {e['ratio']:.2f} | {prev}"
+            f"{e.get('python_us_per_tick', '-')} | {e.get('python_us_per_tick_at_goal', '-')} | "
+            f"{e['env_steps_per_s']} | "
             f"{e['raw_steps_per_s']} | {e['primitives_per_s']} | "
             f"{e.get('sim_s_per_wall_s', '-')} | {e['make_s']:.3f} | "
             f"{e['reset_s']:.3f} | {e['peak_rss_mb']} |"

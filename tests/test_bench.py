@@ -30,6 +30,10 @@ def test_bench_one_env_writes_json_and_markdown(tmp_path):
     assert env["env_id"] == "GraspRobustness-Melfa-v0"
     assert env["physics_steps"] > 0 and env["ratio"] > 0.0
     assert env["primitives"]["grasp"]["count"] == 1
+    # what is not physics is a positive share of each tick, and less than the whole step
+    tick_wall = 20 / env["env_steps_per_s"]  # a tick is 20 physics steps; one repeat's rate
+    assert 0.0 < 1e-6 * env["python_us_per_tick"] < tick_wall
+    assert env["python_us_per_tick_at_goal"] > 0.0
     # raw mj_step replayed the env's own physics bitwise: both sides of the ratio did the same work
     assert env["replay_exact"] is True and env["deterministic"] is True
     for key in ("cpu", "cores", "python", "mujoco", "date", "commit", "dirty", "command"):
@@ -55,7 +59,8 @@ def test_the_recorders_own_time_is_left_out_of_the_env_side():
     records = _episode(env, 0, raw)
     env.close()
     assert records and raw.exact
-    for _, steps, wall in records:
+    for _, steps, wall, physics in records:
+        assert physics > 0.0  # MuJoCo's step timer counted the step's physics
         ticks = steps // u.robot.physics_steps_per_tick
         # the step's wall time less 10 s per tick: below zero by nearly all of it (a step
         # itself takes well under 10 s)
