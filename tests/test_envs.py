@@ -149,6 +149,35 @@ def test_async_vector_env():
         envs.close()
 
 
+def test_a_vector_env_steps_one_env_whose_primitive_is_not_translatable():
+    """Melfa cannot slide: that env's step runs no physics, the other's a move. Gymnasium merges
+    each info key across the envs, so ``info["trace"]`` is a dict with the same keys in both
+    (it was None for the untranslated one, and the merge failed when that env came first)."""
+    envs = gym.make_vec("GraspRobustness-Melfa-v0", num_envs=2, vectorization_mode="sync")
+    try:
+        envs.reset(seed=0)
+        action = {k: np.zeros(s.shape, s.dtype) for k, s in envs.action_space.items()}
+        action["position"][:, 2] = 0.5
+        for order in ([4, 0], [0, 4]):  # slide first, then move first
+            action["primitive"] = np.array(order)
+            _, _, _, _, info = envs.step(action)
+            slide = order.index(4)
+            assert info["event"][slide] == "hardware_failure"
+            assert info["trace"]["physics_steps"][slide] == 0
+            assert "slide" in info["trace"]["detail"][slide]
+            assert info["trace"]["physics_steps"][1 - slide] > 0
+    finally:
+        envs.close()
+    env = gym.make("GraspRobustness-Melfa-v0")
+    env.reset(seed=0)
+    _, _, _, _, moved = env.step({"primitive": 0, "position": np.array([0.0, 0.0, 0.5])})
+    _, _, _, _, refused = env.step({"primitive": 4})
+    assert refused["trace"].keys() == moved["trace"].keys()
+    for key, value in moved["trace"].items():
+        if value is not None and refused["trace"][key] is not None:
+            assert type(refused["trace"][key]) is type(value), key
+
+
 def test_action_masks_and_unsupported_primitive():
     env = gym.make("BoxEmpty-Melfa-v0")
     env.reset(seed=0)

@@ -30,7 +30,7 @@ from mp_gym import embodiments
 from mp_gym.asm.model import ASM, State, Transition
 from mp_gym.envs.spaces import action_state, decode_action, primitive_action_space
 from mp_gym.errors import MpGymError, ParameterError, UnknownNameError, choices
-from mp_gym.execution import Budget, run_fsm
+from mp_gym.execution import Budget, TraceStep, run_fsm
 from mp_gym.robot.spec import CONTROL_PERIOD
 from mp_gym.robot.state import episode_state, restore_episode_state
 from mp_gym.seeding import perturbation, seed_sequence, stream
@@ -65,9 +65,22 @@ ENV_STREAMS = ("approach", "faults", "perturb.pose")
 _AWAKE_COUNTS = ("nbody_awake", "ntree_awake", "nv_awake")
 
 
-def _entry(step) -> dict | None:
+def _entry(step, primitive: Primitive, detail: str) -> dict:
+    """The step's trace entry less its wall time (info must be deterministic). A primitive
+    that was not translated (nothing ran) gets the same keys, with the same types: Gymnasium's
+    vector envs merge each info key across the envs and fail on one that is a dict in one env
+    and not in another."""
     if step is None:
-        return None
+        step = TraceStep(
+            state="action",
+            type=primitive.value,
+            controller="",
+            event=Event.HARDWARE_FAILURE.value,
+            next=None,
+            sim_time=0.0,
+            physics_steps=0,
+            detail=detail,
+        )
     entry = dict(step.__dict__)
     entry.pop("wall_time", None)
     return entry
@@ -436,8 +449,7 @@ class PrimitiveEnv(gym.Env):
             "controller": controller,
             "physics_steps": steps,
             "sim_time": sim_time,
-            # the step's trace entry, less its wall time (info must be deterministic)
-            "trace": _entry(step),
+            "trace": _entry(step, primitive, detail),
             "detail": detail,
             "reward_terms": terms,
             **self._task_info(),
