@@ -49,13 +49,32 @@ def _glfw_without_display():
     return gl_context if getattr(chosen, "__module__", "").startswith("mujoco.glfw") else None
 
 
+#: The process that first rendered through EGL. A process forked from it after that (the
+#: Linux default of ``multiprocessing``, and so of Gymnasium's async vector envs) inherits the
+#: driver's state, and its first EGL call blocks forever.
+_egl_pid: int | None = None
+
+
+def _refuse_forked_egl() -> None:
+    if _egl_pid is not None and _egl_pid != os.getpid():
+        raise MpGymError(
+            f"offscreen rendering in a process forked from one that had already rendered through "
+            f"EGL (pid {_egl_pid}) would hang: start the workers with the 'spawn' or "
+            "'forkserver' context, e.g. gym.make_vec(..., vectorization_mode='async', "
+            "vector_kwargs={'context': 'spawn'}), or render in the parent only after they start"
+        )
+
+
 def offscreen_renderer(model, height: int, width: int):
     """A ``mujoco.Renderer`` of ``height`` x ``width`` pixels; grows the model's offscreen buffer
     if it is smaller, and falls back to EGL on a display-less machine where MuJoCo was imported
-    with its default (GLFW) backend."""
+    with its default (GLFW) backend. Refused (an error, not a hang) in a process forked from one
+    that had rendered through EGL."""
+    global _egl_pid
     prefer_egl()
     import mujoco
 
+    _refuse_forked_egl()
     vis = model.vis.global_
     vis.offwidth, vis.offheight = max(vis.offwidth, width), max(vis.offheight, height)
     gl_context = _glfw_without_display()
@@ -68,15 +87,20 @@ def offscreen_renderer(model, height: int, width: int):
             chosen = gl_context.GLContext
             gl_context.GLContext = EglContext
             try:
-                return mujoco.Renderer(model, height=height, width=width)
+                renderer = mujoco.Renderer(model, height=height, width=width)
             except Exception as exc:
                 raise _no_gl(exc) from None
             finally:
                 gl_context.GLContext = chosen
+            _egl_pid = _egl_pid or os.getpid()
+            return renderer
     try:
-        return mujoco.Renderer(model, height=height, width=width)
+        renderer = mujoco.Renderer(model, height=height, width=width)
     except Exception as exc:
         raise _no_gl(exc) from None
+    if os.environ.get("MUJOCO_GL", "").lower() == "egl":
+        _egl_pid = _egl_pid or os.getpid()
+    return renderer
 
 
 def software_gl(renderer) -> bool | None:

@@ -212,3 +212,42 @@ def test_record_video_wrapper_works_on_every_env(egl, tmp_path):
         env.close()
         videos = list((tmp_path / env_id).glob("*.mp4"))
         assert len(videos) == 1 and videos[0].stat().st_size > 1000, env_id
+
+
+def _render_in_child(queue) -> None:
+    from mp_gym.video import offscreen_renderer
+
+    session = make_session("melfa")
+    try:
+        offscreen_renderer(session.model, 48, 64).close()
+        queue.put("rendered")
+    except Exception as exc:
+        queue.put(f"{type(exc).__name__}: {exc}")
+
+
+def test_rendering_in_a_process_forked_after_egl_is_an_error_not_a_hang(egl):
+    """A process forked after its parent rendered through EGL blocks forever on its first EGL
+    call (Gymnasium's async vector envs fork by default): it is refused, naming the cure."""
+    import multiprocessing
+
+    if os.environ.get("MUJOCO_GL", "").lower() != "egl":
+        pytest.skip("the guard is EGL's; this process renders through another backend")
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    child = context.Process(target=_render_in_child, args=(queue,))
+    child.start()
+    try:
+        message = queue.get(timeout=120)
+    finally:
+        child.join(timeout=10)
+        if child.is_alive():
+            child.kill()
+    assert message.startswith("MpGymError") and "'spawn'" in message, message
+    spawned = multiprocessing.get_context("spawn")
+    queue = spawned.Queue()
+    child = spawned.Process(target=_render_in_child, args=(queue,))
+    child.start()
+    try:
+        assert queue.get(timeout=120) == "rendered"  # a fresh process renders as the cure says
+    finally:
+        child.join(timeout=10)
