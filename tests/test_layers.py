@@ -88,7 +88,17 @@ MAY_IMPORT = {
         "rollout",
         "strategies",
     },
-    "bench": {"envs", "errors", "experiments", "mujoco", "outputs", "provenance", "robot"},
+    "bench_report": {"robot"},
+    "bench": {
+        "bench_report",
+        "envs",
+        "errors",
+        "experiments",
+        "mujoco",
+        "outputs",
+        "provenance",
+        "robot",
+    },
     "draw": {"asm", "errors", "recording", "vocabulary"},
     "reference": {"embodiments", "envs", "wrappers"},
     "cli": {
