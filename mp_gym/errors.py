@@ -97,8 +97,11 @@ class UnknownNameError(MpGymError, KeyError):
 
 
 def choices(bad: str, valid: Iterable[str], what: str = "value") -> str:
-    """A sentence naming ``bad``, a close match if any, and every valid choice."""
+    """A sentence naming ``bad``, a close match if any, and every valid choice (``bad`` that is
+    not a string, e.g. a number where a name belongs, is named by its repr)."""
     valid = list(valid)
+    if not isinstance(bad, str):
+        return f"unknown {what} {bad!r}: expected one of the names {', '.join(valid)}"
     close = difflib.get_close_matches(bad, valid, n=1)
     hint = f" (did you mean '{close[0]}'?)" if close else ""
     return f"unknown {what} '{bad}'{hint}; valid: {', '.join(valid)}"

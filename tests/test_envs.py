@@ -3,6 +3,7 @@ reward terms, bad actions."""
 
 import copy
 import pickle
+import re
 import warnings
 
 import gymnasium as gym
@@ -307,3 +308,49 @@ def test_grasp_retries_reach_the_robust_grasp_and_default_to_its_own():
     for bad in (-1, 1.5, True, "2"):
         with pytest.raises(ParameterError, match="whole number >= 0"):
             gym.make("BoxEmpty-Tombatossals-v0", grasp_retries=bad)
+
+
+@pytest.mark.parametrize(
+    ("env_id", "kwargs", "message"),
+    [
+        ("GraspRobustness-Melfa-v0", {"approach_error": (0.05,)}, "approach_error = (0.05,)"),
+        ("GraspRobustness-Melfa-v0", {"approach_error": 0.05}, "expected None or (metres"),
+        ("GraspRobustness-Melfa-v0", {"approach_error": (-1, 15)}, "approach_error[0] = -1"),
+        ("GraspRobustness-Melfa-v0", {"approach_error": (0.05, "x")}, "degrees per axis >= 0"),
+        ("GraspRobustness-Melfa-v0", {"approach_height": float("nan")}, "approach_height = nan"),
+        ("GraspRobustness-Melfa-v0", {"lift_height": -1}, "lift_height = -1: expected metres > 0"),
+        ("GraspRobustness-Melfa-v0", {"primitive_cost": float("nan")}, "primitive_cost = nan"),
+        ("GraspRobustness-Melfa-v0", {"primitive_cost": "a"}, "primitive_cost = 'a'"),
+        ("GraspRobustness-Melfa-v0", {"object": 5}, "unknown object 5: expected one of"),
+        ("GraspRobustness-Melfa-v0", {"embodiment": None}, "unknown embodiment None"),
+        ("GraspRobustness-Melfa-v0", {"control_period": "a"}, "control period must be positive"),
+        ("GraspRobustness-Melfa-v0", {"width": 0}, "width = 0: expected 1 to 16384 pixels"),
+        ("GraspRobustness-Melfa-v0", {"width": 64.5}, "width = 64.5: expected a whole number"),
+        ("GraspRobustness-Melfa-v0", {"height": 10**6}, "height = 1000000"),
+        ("PushPick-Melfa-v0", {"clear_distance": 0}, "clear_distance = 0: expected metres > 0"),
+        ("PushPick-Melfa-v0", {"approach_error": (0.05, -3)}, "approach_error[1] = -3"),
+        ("BoxEmpty-Melfa-v0", {"objects": "can"}, "objects = 'can': expected a list"),
+        ("BoxEmpty-Melfa-v0", {"objects": []}, "at least one object"),
+        ("BoxEmpty-Melfa-v0", {"object_seed": -1}, "object_seed = -1: expected a whole number"),
+        ("BoxEmpty-Melfa-v0", {"object_seed": "a"}, "object_seed = 'a'"),
+        ("BoxEmpty-Melfa-v0", {"clearance": -0.5}, "clearance = -0.5"),
+    ],
+)
+def test_bad_constructor_arguments_are_refused_at_make_naming_what_is_right(
+    env_id, kwargs, message
+):
+    """Each is refused by ``gym.make`` itself, before a model is compiled or a reset drawn (they
+    were accepted and failed at reset, gave NaN observations or rewards, or raised TypeErrors
+    that named nothing)."""
+    from mp_gym.errors import MpGymError
+
+    with pytest.raises(MpGymError, match=re.escape(message)):
+        gym.make(env_id, **kwargs)
+
+
+def test_constructor_arguments_of_other_types_that_mean_the_same_are_taken():
+    env = gym.make("GraspRobustness-Melfa-v0", approach_error=np.array([0.05, 15])).unwrapped
+    assert env.approach_error == (0.05, 15.0)
+    box = gym.make("BoxEmpty-Melfa-v0", objects=np.array(["can", "mug"]), object_seed=np.int64(3))
+    assert box.unwrapped.object_kinds == ("can", "mug")
+    assert all(type(name) is str for name in box.unwrapped.object_kinds)

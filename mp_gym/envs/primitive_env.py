@@ -55,6 +55,51 @@ class ObservationEntry:
     meaning: str
 
 
+#: Largest rendered frame side (pixels); OpenGL's renderbuffers commonly stop at 16384.
+MAX_FRAME_SIDE = 16384
+
+
+def checked_number(name: str, value, what: str, *, minimum: float = 0.0, above=False) -> float:
+    """``value`` as a finite float at least ``minimum`` (above it with ``above``), else a
+    ``ParameterError`` naming the argument, the value given and what it takes (``what``)."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = float("nan")
+    low = number <= minimum if above else number < minimum
+    if isinstance(value, bool) or not np.isfinite(number) or low:
+        raise ParameterError(
+            f"{name} = {value!r}: expected {what} {'>' if above else '>='} {minimum:g}"
+        )
+    return number
+
+
+def checked_approach_error(value) -> tuple[float, float] | None:
+    """``None`` or (metres, degrees), each a finite number >= 0, as floats."""
+    if value is None:
+        return None
+    try:
+        pair = tuple(value)
+    except TypeError:
+        pair = ()
+    if len(pair) != 2:
+        raise ParameterError(
+            f"approach_error = {value!r}: expected None or (metres, degrees) per axis, each "
+            ">= 0, e.g. (0.05, 15)"
+        )
+    metres = checked_number("approach_error[0]", pair[0], "metres per axis")
+    degrees = checked_number("approach_error[1]", pair[1], "degrees per axis")
+    return metres, degrees
+
+
+def _frame_side(name: str, value) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise ParameterError(f"{name} = {value!r}: expected a whole number of pixels")
+    if not 1 <= value <= MAX_FRAME_SIDE:
+        raise ParameterError(f"{name} = {value!r}: expected 1 to {MAX_FRAME_SIDE} pixels")
+    return int(value)
+
+
 #: The env's own streams (besides ``np_random`` and the robot's): see :meth:`PrimitiveEnv.stream`.
 ENV_STREAMS = ("approach", "faults", "perturb.pose")
 
@@ -113,7 +158,7 @@ class PrimitiveEnv(gym.Env):
             :func:`mp_gym.world.build_world`) until an awake body touches them: physics skips
             their contacts with each other and the static world. ``None``: the task's
             :attr:`SLEEP` (on for box emptying, whose clutter rests most of the time).
-        width, height: rendered frame size; depth_shape: (H, W) of the depth observation.
+        width, height: rendered frame size (pixels; the depth observation has its camera's own).
     """
 
     #: Attributes that change during an episode and travel with a pickled env.
@@ -181,7 +226,7 @@ class PrimitiveEnv(gym.Env):
             options["grasp_retries"] = grasp_retries
         self.observation_mode = observation_mode
         self.render_mode = render_mode
-        self.primitive_cost = float(primitive_cost)
+        self.primitive_cost = checked_number("primitive_cost", primitive_cost, "a reward")
         if not isinstance(sensed_preconditions, bool | np.bool_):
             raise ParameterError(
                 f"sensed_preconditions = {sensed_preconditions!r}: expected True or False"
@@ -190,7 +235,7 @@ class PrimitiveEnv(gym.Env):
         if sleep is not None and not isinstance(sleep, bool | np.bool_):
             raise ParameterError(f"sleep = {sleep!r}: expected True, False or None")
         self.sleep = self.SLEEP if sleep is None else bool(sleep)
-        self._width, self._height = width, height
+        self._width, self._height = _frame_side("width", width), _frame_side("height", height)
         world = self._world()
         self.session = make_session(
             embodiment,

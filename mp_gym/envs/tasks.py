@@ -13,7 +13,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from mp_gym.envs.primitive_env import ObservationEntry, PrimitiveEnv
+from mp_gym.envs.primitive_env import (
+    ObservationEntry,
+    PrimitiveEnv,
+    checked_approach_error,
+    checked_number,
+)
 from mp_gym.errors import ParameterError, UnknownNameError, choices
 from mp_gym.perception import clusters, estimate_top_grasp, point_cloud, top_grasp
 from mp_gym.vocabulary import Event, Primitive
@@ -41,6 +46,24 @@ def _check_objects(names) -> tuple[str, ...]:
     return tuple(names)
 
 
+def _box_objects(objects) -> tuple[str, ...]:
+    """A box's objects: a non-empty sequence of household names (a bare string would be read
+    letter by letter)."""
+    if isinstance(objects, str) or not isinstance(objects, list | tuple | np.ndarray):
+        raise ParameterError(
+            f"objects = {objects!r}: expected a list of object names, e.g. ('can', 'mug')"
+        )
+    if len(objects) == 0:
+        raise ParameterError("objects = []: a box needs at least one object")
+    return _check_objects([str(n) if isinstance(n, str) else n for n in objects])
+
+
+def _object_seed(value) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 0:
+        raise ParameterError(f"object_seed = {value!r}: expected a whole number >= 0")
+    return int(value)
+
+
 class BoxEmptyEnv(PrimitiveEnv):
     """Sec. 5.2: empty an open box of 5 unknown objects into the tray, one pick and place each.
 
@@ -54,9 +77,10 @@ class BoxEmptyEnv(PrimitiveEnv):
     ==========  ============================================================================
 
     Args:
-        objects: the 5 objects (default: drawn from the 10 household objects with
-            ``object_seed``); the model is compiled once per env, so the set is fixed per env
-            and the poses are sampled at every reset.
+        objects: the objects' names, at least one (default: 5 drawn from the 10 household
+            objects with ``object_seed``; a name may repeat: ``can``, ``can_1``, ...); the model
+            is compiled once per env, so the set is fixed per env and the poses are sampled at
+            every reset.
         object_seed: seed of that draw.
         clearance: distance (m) of the sampled footprints from the box walls.
         See :class:`PrimitiveEnv` for the rest.
@@ -74,11 +98,12 @@ class BoxEmptyEnv(PrimitiveEnv):
         clearance: float = 0.02,
         **kwargs,
     ) -> None:
+        seed = _object_seed(object_seed)
         if objects is None:
-            rng = np.random.default_rng(object_seed)
+            rng = np.random.default_rng(seed)
             objects = tuple(rng.choice(HOUSEHOLD, size=5, replace=False).tolist())
-        self.object_kinds = _check_objects(objects)
-        self.clearance = float(clearance)
+        self.object_kinds = _box_objects(objects)
+        self.clearance = checked_number("clearance", clearance, "metres from the walls")
         self._task = {
             "objects": self.object_kinds,
             "object_seed": object_seed,
@@ -222,9 +247,9 @@ class GraspRobustnessEnv(PrimitiveEnv):
         **kwargs,
     ) -> None:
         self.object_kind = _check_objects([object])[0]
-        self.approach_error = tuple(approach_error) if approach_error else None
-        self.approach_height = float(approach_height)
-        self.lift_height = float(lift_height)
+        self.approach_error = checked_approach_error(approach_error)
+        self.approach_height = checked_number("approach_height", approach_height, "metres")
+        self.lift_height = checked_number("lift_height", lift_height, "metres", above=True)
         self._task = {
             "object": object,
             "approach_error": self.approach_error,
@@ -335,7 +360,7 @@ class PushPickEnv(PrimitiveEnv):
         **kwargs,
     ) -> None:
         self.target, self.blocker = _check_objects([target, blocker])
-        self.clear_distance = float(clear_distance)
+        self.clear_distance = checked_number("clear_distance", clear_distance, "metres", above=True)
         try:
             self.carry_progress = float(carry_progress)
         except (TypeError, ValueError):
@@ -345,8 +370,8 @@ class PushPickEnv(PrimitiveEnv):
                 f"carry_progress = {carry_progress!r}: expected reward per metre >= 0 (0: off)"
             )
         self._to_tray = 0.0
-        self.approach_error = tuple(approach_error) if approach_error else None
-        self.approach_height = float(approach_height)
+        self.approach_error = checked_approach_error(approach_error)
+        self.approach_height = checked_number("approach_height", approach_height, "metres")
         self._task = {
             "target": target,
             "blocker": blocker,

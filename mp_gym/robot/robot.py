@@ -89,8 +89,13 @@ class Robot:
         noise: SensorNoise = SensorNoise(),  # noqa: B008 (frozen, immutable)
         rng: Seed = 0,
     ) -> None:
-        if not np.isfinite(control_period) or control_period <= 0.0:
-            raise ParameterError(f"control period must be positive (s), got {control_period}")
+        try:
+            period = float(control_period)
+        except (TypeError, ValueError):
+            period = math.nan
+        if not math.isfinite(period) or period <= 0.0:
+            raise ParameterError(f"control period must be positive (s), got {control_period!r}")
+        control_period = period
         self.spec = spec
         self.model = model
         self.data = data
