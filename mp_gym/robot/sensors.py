@@ -158,11 +158,11 @@ class Sensors:
             self._ft_body = int(model.site_bodyid[self._ft_site])
             payload = float(model.body_subtreemass[self._ft_body])
             self._weight = payload * np.array(model.opt.gravity)
-            self._v = [np.zeros(3) for _ in range(6)]
+            self._weight_xyz = tuple(self._weight.tolist())
+            self._neg_weight_xyz = tuple((-self._weight).tolist())
             self._ft_std = np.repeat([noise.force_std, noise.torque_std], 3)
             self._ft_noisy = bool(np.any(self._ft_std > 0.0))
             # views into the data and constants, made once (indexing MjData per call is costly)
-            self._neg_weight = -self._weight
             self._f_read = data.sensordata[self._fadr : self._fadr + 3]
             self._t_read = data.sensordata[self._tadr : self._tadr + 3]
             self._ft_xmat = data.site_xmat[self._ft_site]
@@ -266,31 +266,43 @@ class Sensors:
             raise ParameterError(choices(frame, ["hand", "world"], "wrench frame"))
         if not self._has_ft:
             return np.zeros(6)
-        v = self._v  # preallocated 3-vectors
-        f_parent, t_parent, arm, force, torque, tmp = v
-        rot = self._ft_xmat
+        # On plain floats: the 3-vector products of mju_mulMatVec3, mju_cross and
+        # mju_mulMatTVec3, the same terms summed in the same order (bitwise their results),
+        # without a NumPy or binding call per product (the robust grasp reads this every tick)
+        r = self._ft_xmat.tolist()
+        fx, fy, fz = self._f_read.tolist()
+        tx, ty, tz = self._t_read.tolist()
+        px, py, pz = self._ft_xpos.tolist()
+        cx, cy, cz = self._ft_com.tolist()
+        wx, wy, wz = self._weight_xyz
+        nx, ny, nz = self._neg_weight_xyz
         # the sensor reads the parent's wrench on the hand (site frame, about the site)
-        mujoco.mju_mulMatVec3(f_parent, rot, self._f_read)
-        mujoco.mju_mulMatVec3(t_parent, rot, self._t_read)
-        p = self._ft_xpos
-        weight = self._weight
-        np.subtract(self._neg_weight, f_parent, out=force)
-        np.subtract(self._ft_com, p, out=arm)
-        mujoco.mju_cross(tmp, arm, weight)
-        np.add(t_parent, tmp, out=torque)
-        np.negative(torque, out=torque)
-        # refer the torque to the tcp
-        np.subtract(p, self._tcp_xpos, out=arm)
-        mujoco.mju_cross(tmp, arm, force)
-        torque += tmp
-        out = np.empty(6)
+        gx = nx - (r[0] * fx + r[1] * fy + r[2] * fz)  # the force on the hand, its weight off
+        gy = ny - (r[3] * fx + r[4] * fy + r[5] * fz)
+        gz = nz - (r[6] * fx + r[7] * fy + r[8] * fz)
+        ax, ay, az = cx - px, cy - py, cz - pz  # the weight's lever about the sensor
+        ux = -((r[0] * tx + r[1] * ty + r[2] * tz) + (ay * wz - az * wy))
+        uy = -((r[3] * tx + r[4] * ty + r[5] * tz) + (az * wx - ax * wz))
+        uz = -((r[6] * tx + r[7] * ty + r[8] * tz) + (ax * wy - ay * wx))
+        qx, qy, qz = self._tcp_xpos.tolist()
+        ax, ay, az = px - qx, py - qy, pz - qz  # the torque referred to the tcp
+        ux += ay * gz - az * gy
+        uy += az * gx - ax * gz
+        uz += ax * gy - ay * gx
         if frame == "hand":
-            rt = self._tcp_xmat
-            mujoco.mju_mulMatTVec3(out[:3], rt, force)
-            mujoco.mju_mulMatTVec3(out[3:], rt, torque)
+            h = self._tcp_xmat.tolist()
+            out = np.array(
+                (
+                    h[0] * gx + h[3] * gy + h[6] * gz,
+                    h[1] * gx + h[4] * gy + h[7] * gz,
+                    h[2] * gx + h[5] * gy + h[8] * gz,
+                    h[0] * ux + h[3] * uy + h[6] * uz,
+                    h[1] * ux + h[4] * uy + h[7] * uz,
+                    h[2] * ux + h[5] * uy + h[8] * uz,
+                )
+            )
         else:
-            out[:3] = force
-            out[3:] = torque
+            out = np.array((gx, gy, gz, ux, uy, uz))
         if self._ft_noisy:
             out += self._ft_std * self._noise("ft", 1.0, 6)
         return out
