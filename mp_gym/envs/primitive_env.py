@@ -59,7 +59,9 @@ class ObservationEntry:
 MAX_FRAME_SIDE = 16384
 
 
-def checked_number(name: str, value, what: str, *, minimum: float = 0.0, above=False) -> float:
+def checked_number(
+    name: str, value, what: str, *, minimum: float = 0.0, above: bool = False
+) -> float:
     """``value`` as a finite float at least ``minimum`` (above it with ``above``), else a
     ``ParameterError`` naming the argument, the value given and what it takes (``what``)."""
     try:

@@ -54,7 +54,7 @@ def _box_objects(objects) -> tuple[str, ...]:
             f"objects = {objects!r}: expected a list of object names, e.g. ('can', 'mug')"
         )
     if len(objects) == 0:
-        raise ParameterError("objects = []: a box needs at least one object")
+        raise ParameterError(f"objects = {objects!r}: a box needs at least one object")
     return _check_objects([str(n) if isinstance(n, str) else n for n in objects])
 
 
