@@ -17,6 +17,14 @@ from mp_gym.robot.arm import OrientationError
 DOWN = np.array([0.0, 0.0, -1.0])
 
 
+def _cross(a, b) -> np.ndarray:
+    """``np.cross`` of two 3-vectors: the same products and differences, so bitwise the same
+    result, without its array plumbing (10 us a call, several per motion start)."""
+    a0, a1, a2 = (float(v) for v in a)
+    b0, b1, b2 = (float(v) for v in b)
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def hand_rotation(approach, yaw_deg: float | None, current: np.ndarray) -> np.ndarray:
     """Rotation (world, 3x3) of a hand pointing along ``approach`` (hand z).
 
@@ -31,12 +39,14 @@ def hand_rotation(approach, yaw_deg: float | None, current: np.ndarray) -> np.nd
         ref = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     x = ref - np.dot(ref, z) * z
     if np.linalg.norm(x) < 1e-6:  # current x along the approach: any perpendicular will do
-        x = np.cross(z, [0.0, 1.0, 0.0] if abs(z[1]) < 0.9 else [1.0, 0.0, 0.0])
+        x = _cross(z, [0.0, 1.0, 0.0] if abs(z[1]) < 0.9 else [1.0, 0.0, 0.0])
     x /= np.linalg.norm(x)
     if yaw_deg is not None:
         angle = math.radians(yaw_deg)
-        x = math.cos(angle) * x + math.sin(angle) * np.cross(z, x)
-    return np.column_stack((x, np.cross(z, x), z))
+        x = math.cos(angle) * x + math.sin(angle) * _cross(z, x)
+    rot = np.empty((3, 3))
+    rot[:, 0], rot[:, 1], rot[:, 2] = x, _cross(z, x), z
+    return rot
 
 
 class Controller:
