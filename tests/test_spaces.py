@@ -11,6 +11,7 @@ from mp_gym.envs.spaces import (
     WORKSPACE_HIGH,
     WORKSPACE_LOW,
     action_state,
+    box_entry,
     decode_action,
     primitive_action_space,
     real_array,
@@ -63,6 +64,37 @@ def test_out_of_range_entries_are_clipped_and_bad_ones_named():
         decode_action({"primitive": 0, "roll": [0.0]}, SPACE)
     with pytest.raises(ValueError, match="expected a dict"):
         decode_action(np.zeros(3), SPACE)
+
+
+def test_decoding_on_floats_is_the_array_functions_bitwise():
+    """decode_action reads the Box entries as floats: the same numbers, to the bit, as
+    to_world(box_entry(...)) and box_entry(...) x the degree range, for float32, float64 and
+    list entries, out-of-range ones, signed zeros and omitted ones."""
+    rng = np.random.default_rng(5)
+    for i in range(400):
+        action = {"primitive": i % 5}
+        for key, n in (("position", 3), ("yaw", 1), ("tilt", 2)):
+            kind = i % 5
+            value = rng.uniform(-1.5, 1.5, n)
+            if kind == 1:
+                value = value.astype(np.float32)
+            elif kind == 2:
+                value = value.tolist()
+            elif kind == 3:
+                value = -np.zeros(n)
+            if kind != 4 or key != "yaw":
+                action[key] = value
+        _, params = decode_action(action, SPACE)
+        world = to_world(box_entry(action, "position", (3,), SPACE))
+        assert np.array(params["path"][0].xyz).tobytes() == world.tobytes()
+        if "yaw" in params:
+            yaw = float(box_entry(action, "yaw", (1,), SPACE)[0]) * MAX_YAW_DEG
+            assert repr(params["yaw"]) == repr(yaw)
+        tilt = box_entry(action, "tilt", (2,), SPACE) * MAX_TILT_DEG
+        if np.any(tilt != 0.0) and i % 5 != 4:  # slide has no approach
+            assert params["approach"] == tilted_approach(float(tilt[0]), float(tilt[1]))
+        else:
+            assert "approach" not in params
 
 
 def test_action_state_is_an_asm_state_of_the_primitive():

@@ -150,6 +150,20 @@ def box_entry(action: Mapping, key: str, shape: tuple, space) -> np.ndarray:
     return np.clip(real_array(value, shape, f"action[{key!r}]", space), -1.0, 1.0)
 
 
+def _box_values(action: Mapping, key: str, n: int, space) -> list[float]:
+    """:func:`box_entry` as floats: ``action[key]`` checked by :func:`real_array` and clipped to
+    [-1, 1] (0.0 where omitted), without the array calls every step would pay for."""
+    if key not in action:
+        return [0.0] * n
+    values = real_array(action[key], (n,), f"action[{key!r}]", space).tolist()
+    return [min(max(v, -1.0), 1.0) for v in values]
+
+
+#: :func:`to_world`'s terms as floats (the same sums in the same order, element by element).
+_LOW = tuple(WORKSPACE_LOW.tolist())
+_SPAN = tuple((WORKSPACE_HIGH - WORKSPACE_LOW).tolist())
+
+
 def decode_action(action, space: spaces.Dict) -> tuple[Primitive, dict]:
     """The primitive and its typed parameters (as in an ASM state) from a Dict action."""
     if not isinstance(action, Mapping):
@@ -164,23 +178,27 @@ def decode_action(action, space: spaces.Dict) -> tuple[Primitive, dict]:
             f"the action space is {space}"
         )
     primitive = PRIMITIVE_LIST[_discrete(action, "primitive", len(PRIMITIVE_LIST), space)]
-    position = to_world(box_entry(action, "position", (3,), space))
-    yaw = float(box_entry(action, "yaw", (1,), space)[0]) * MAX_YAW_DEG
-    tilt = box_entry(action, "tilt", (2,), space) * MAX_TILT_DEG
+    # to_world(box_entry(...)) on floats: bitwise the same (no sum of more than two terms)
+    position = tuple(
+        low + (v + 1.0) * 0.5 * span
+        for low, v, span in zip(_LOW, _box_values(action, "position", 3, space), _SPAN, strict=True)
+    )
+    yaw = _box_values(action, "yaw", 1, space)[0] * MAX_YAW_DEG
+    tilt_x, tilt_y = (v * MAX_TILT_DEG for v in _box_values(action, "tilt", 2, space))
     movement = MOVEMENT_LIST[_discrete(action, "movement", len(MOVEMENT_LIST), space)]
     preshape = PRESHAPE_LIST[_discrete(action, "preshape", len(PRESHAPE_LIST), space)]
     params: dict = {}
     for spec in PRIMITIVES[primitive].params:
         if spec.kind is Kind.PATH:
-            params[spec.name] = (Position(xyz=tuple(float(v) for v in position)),)
+            params[spec.name] = (Position(xyz=position),)
         elif spec.kind is Kind.MOVEMENT:
             params[spec.name] = movement
         elif spec.kind is Kind.PRESHAPE:
             params[spec.name] = preshape
         elif spec.name == "yaw":
             params[spec.name] = yaw
-        elif spec.name == "approach" and np.any(tilt != 0.0):
-            params[spec.name] = tilted_approach(float(tilt[0]), float(tilt[1]))
+        elif spec.name == "approach" and (tilt_x != 0.0 or tilt_y != 0.0):
+            params[spec.name] = tilted_approach(tilt_x, tilt_y)
     return primitive, params
 
 
