@@ -138,6 +138,10 @@ class Arm:
         self._lo = model.jnt_range[jnt, 0] + limit_margin
         self._hi = model.jnt_range[jnt, 1] - limit_margin
         self.joint_range = model.jnt_range[jnt].copy()
+        self._range_lo, self._range_hi = (
+            self.joint_range[:, 0].copy(),
+            self.joint_range[:, 1].copy(),
+        )
         self.max_linear_speed = float(max_linear_speed)
         self.max_angular_speed = float(max_angular_speed)
         self.max_joint_speed = float(max_joint_speed)
@@ -182,6 +186,7 @@ class Arm:
         self._goal = np.zeros(self.n)
         self._target = np.zeros(self.n)
         self._ik_data: mujoco.MjData | None = None
+        self._orientation_error = OrientationError()
         self.reset()
 
     # -- state ------------------------------------------------------------------------------------
@@ -388,33 +393,35 @@ class Arm:
             self._ik_data = mujoco.MjData(m)
         ik = self._ik_data
         ik.qpos[:] = self.data.qpos
+        q = ik.qpos[self._qadr]  # a view: the arm's joints in the private data
         if q_start is not None:
-            ik.qpos[self._qadr] = q_start
+            q[:] = q_start
         pos = np.asarray(pos, dtype=float)
-        rot_t = self.data.site_xmat[self._site].reshape(3, 3).copy() if rot is None else rot
-        jacp = np.zeros((3, m.nv))
-        jacr = np.zeros((3, m.nv))
-        jac = np.zeros((6, self.n))
+        site_pos = ik.site_xpos[self._site]
+        site_rot = ik.site_xmat[self._site].reshape(3, 3)
+        rot_t = self._xmat33.copy() if rot is None else np.ascontiguousarray(rot, dtype=float)
+        jac_full = np.zeros((6, m.nv))
+        jac = np.zeros((6, self.n))  # C-contiguous, as the products below were measured with
         err = np.zeros(6)
-        eye = np.eye(6) * self._lambda2
-        lo, hi = self.joint_range[:, 0], self.joint_range[:, 1]
+        err_lin, err_ang = err[:3], err[3:]
+        dq = np.zeros(self.n)
         for _ in range(max_iter):
             mujoco.mj_kinematics(m, ik)
             mujoco.mj_comPos(m, ik)
-            err[:3] = pos - ik.site_xpos[self._site]
-            err[3:] = orientation_error(ik.site_xmat[self._site].reshape(3, 3), rot_t)
-            if np.linalg.norm(err[:3]) < tol_pos and np.linalg.norm(err[3:]) < tol_rot:
-                return ik.qpos[self._qadr].copy()
-            mujoco.mj_jacSite(m, ik, jacp, jacr, self._site)
-            jac[:3] = jacp[:, self._dadr]
-            jac[3:] = jacr[:, self._dadr]
+            np.subtract(pos, site_pos, out=err_lin)
+            self._orientation_error(site_rot, rot_t, err_ang)
+            # sqrt(x.x) is np.linalg.norm(x) for a vector (bitwise), without its wrapper
+            lin, ang = math.sqrt(err_lin.dot(err_lin)), math.sqrt(err_ang.dot(err_ang))
+            if lin < tol_pos and ang < tol_rot:
+                return q.copy()
+            mujoco.mj_jacSite(m, ik, jac_full[:3], jac_full[3:], self._site)
+            jac[:] = jac_full[:, self._dadr]
             # bounded steps keep the linearisation honest far from the goal
-            e = err.copy()
-            e[:3] *= min(1.0, 0.1 / max(np.linalg.norm(e[:3]), 1e-12))
-            e[3:] *= min(1.0, 0.3 / max(np.linalg.norm(e[3:]), 1e-12))
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + eye, e)
-            q = ik.qpos[self._qadr] + dq
-            ik.qpos[self._qadr] = np.clip(q, lo, hi)
+            err_lin *= min(1.0, 0.1 / max(lin, 1e-12))
+            err_ang *= min(1.0, 0.3 / max(ang, 1e-12))
+            np.add(q, jac.T @ np.linalg.solve(jac @ jac.T + self._damp_eye, err), out=dq)
+            np.maximum(dq, self._range_lo, out=dq)  # np.clip(q + dq, lo, hi), as two calls
+            np.minimum(dq, self._range_hi, out=q)
         return None
 
     def reachable(self, pos: np.ndarray, rot: np.ndarray | None = None) -> bool:
