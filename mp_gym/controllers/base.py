@@ -218,7 +218,7 @@ class BlockWatch:
     def blocked(self, commanded_speed: float) -> bool:
         """True once the tcp has moved less than ``ratio`` of the commanded distance for
         ``duration`` seconds of control periods in a row."""
-        pos = self.robot.arm.tcp_position()
+        pos, _ = self.robot.arm.tcp_pose_views()  # read at once: no copy
         delta = np.subtract(pos, self._last, out=self._moved)
         moved = math.sqrt(delta.dot(delta))
         self._last[:] = pos

@@ -60,12 +60,13 @@ class GraspBase(Controller):
         self.phase = "preshape"
 
     def forward_travel(self) -> float:
-        return float(np.dot(self.robot.arm.tcp_pose()[0] - self._start, self._axis))
+        pos, _ = self.robot.arm.tcp_pose_views()  # read at once: no copy
+        return float(np.dot(pos - self._start, self._axis))
 
     def touching(self) -> bool:
-        forces = self.robot.hand.finger_forces()
-        if any(value >= self.contact_force for value in forces.values()):
-            return True
+        for value in self.robot.hand.finger_forces().values():  # any(), without a generator
+            if value >= self.contact_force:
+                return True
         if self.force.available:
             return self.force.force() >= self.WRIST_CONTACT_FORCE
         return self.block.blocked(self.approach_speed)

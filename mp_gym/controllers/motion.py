@@ -238,7 +238,7 @@ class Place(Transport):
         if self._touched():
             self._stop_on_support()
             return
-        z = self.robot.arm.tcp_pose()[0][2]
+        z = float(self.robot.arm.tcp_pose_views()[0][2])
         if z < self._floor:
             self.give_up("no contact with a support below the place position")
             return

@@ -420,7 +420,8 @@ class RobustGrasp(GraspBase):
         self._hand_twist(0.0, 0.0, self.fast_speed if fast else self.approach_speed)
 
     def _travel_from_safe(self) -> float:
-        return float(np.dot(self.robot.arm.tcp_pose()[0] - self._safe, self._axis))
+        pos, _ = self.robot.arm.tcp_pose_views()  # read at once: no copy
+        return float(np.dot(pos - self._safe, self._axis))
 
     def _recentre(self, side) -> bool:
         """Move the tcp over the tactile centroid of ``side``'s contact (an object's top under

@@ -483,11 +483,13 @@ class Hand:
                 self._ramping = False
         tol = self._settle_velocity
         v = self._vel_v if self._vel_v is not None else d.actuator_velocity[self._acts]
-        # all within (-tol, tol), as max < tol and min > -tol (NaN fails both ways)
-        if all(-tol < x < tol for x in v.tolist()):
-            self._still += dt
-        else:
-            self._still = 0.0
+        # all within (-tol, tol), as max < tol and min > -tol (NaN fails both ways); a loop,
+        # not all() over a generator: this runs every tick
+        for x in v.tolist():
+            if not -tol < x < tol:
+                self._still = 0.0
+                return
+        self._still += dt
 
     # -- readings ---------------------------------------------------------------------------------
 
