@@ -95,8 +95,9 @@ def _instrument(env, timers: _Timers) -> None:
     factory.conditions = timed_conditions
 
 
-def profile(env_id: str, episodes: int) -> tuple[dict[str, float], float, float]:
-    """(part -> us per tick, Python us per tick, physics us per tick) over ``episodes`` seeds."""
+def profile(env_id: str, episodes: int) -> tuple[dict[str, float], float, float, float]:
+    """(part -> us per tick, Python us per tick, physics us per tick, ticks per step) over
+    ``episodes`` seeds."""
     env = gym.make(env_id)
     timers = _Timers()
     _instrument(env, timers)
@@ -106,6 +107,7 @@ def profile(env_id: str, episodes: int) -> tuple[dict[str, float], float, float]
         setattr(primitive_env, name, timers.wrap(saved[name], label))
     timer = env.unwrapped.plant.robot.data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)]
     steps = wall = physics = 0.0
+    calls = 0
     try:
         for seed in range(-1, episodes):  # seed -1: a warm-up, not counted
             _, info = env.reset(seed=max(seed, 0))
@@ -117,6 +119,7 @@ def profile(env_id: str, episodes: int) -> tuple[dict[str, float], float, float]
                     wall += _clock() - t0
                     physics += timer.duration - p0
                     steps += info["physics_steps"]
+                    calls += 1
                 timers.active = False
     finally:
         for name, fn in saved.items():
@@ -134,6 +137,7 @@ def profile(env_id: str, episodes: int) -> tuple[dict[str, float], float, float]
         {k: v / ticks * 1e6 for k, v in parts.items()},
         python / ticks * 1e6,
         physics / ticks * 1e6,
+        ticks / calls,
     )
 
 
@@ -146,8 +150,11 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error(f"--episodes must be at least 1, got {args.episodes}")
-    parts, python, physics = profile(args.env_id, args.episodes)
-    print(f"{args.env_id}, {args.episodes} episodes: Python {python:.1f} us a control tick")
+    parts, python, physics, ticks_per_step = profile(args.env_id, args.episodes)
+    print(
+        f"{args.env_id}, {args.episodes} episodes: Python {python:.1f} us a control tick, "
+        f"{ticks_per_step:.1f} ticks a step"
+    )
     print(
         f"(physics {physics:.1f} us a tick by MuJoCo's step timer; a ratio of 0.9 leaves "
         f"{physics / 9:.1f} us for the Python)"

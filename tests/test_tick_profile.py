@@ -14,8 +14,8 @@ from mp_gym.translation import translate
 
 
 def test_the_parts_are_what_the_ticks_spent_and_the_modules_are_restored():
-    parts, python, physics = tick_profile.profile("GraspRobustness-Melfa-v0", 1)
-    assert python > 0.0 and physics > 0.0
+    parts, python, physics, per_step = tick_profile.profile("GraspRobustness-Melfa-v0", 1)
+    assert python > 0.0 and physics > 0.0 and per_step >= 1.0
     for name in (
         "tick: arm servo",
         "tick: hand servo",
