@@ -401,10 +401,10 @@ class Arm:
         site_rot = ik.site_xmat[self._site].reshape(3, 3)
         rot_t = self._xmat33.copy() if rot is None else np.ascontiguousarray(rot, dtype=float)
         jac_full = np.zeros((6, m.nv))
-        jac = np.zeros((6, self.n))  # C-contiguous, as the products below were measured with
+        jac = np.zeros((6, self.n))  # C-contiguous, as before: BLAS sees the same layout
         err = np.zeros(6)
         err_lin, err_ang = err[:3], err[3:]
-        dq = np.zeros(self.n)
+        q_next = np.zeros(self.n)
         for _ in range(max_iter):
             mujoco.mj_kinematics(m, ik)
             mujoco.mj_comPos(m, ik)
@@ -419,9 +419,10 @@ class Arm:
             # bounded steps keep the linearisation honest far from the goal
             err_lin *= min(1.0, 0.1 / max(lin, 1e-12))
             err_ang *= min(1.0, 0.3 / max(ang, 1e-12))
-            np.add(q, jac.T @ np.linalg.solve(jac @ jac.T + self._damp_eye, err), out=dq)
-            np.maximum(dq, self._range_lo, out=dq)  # np.clip(q + dq, lo, hi), as two calls
-            np.minimum(dq, self._range_hi, out=q)
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + self._damp_eye, err)
+            np.add(q, dq, out=q_next)
+            np.maximum(q_next, self._range_lo, out=q_next)  # np.clip(q + dq, lo, hi)
+            np.minimum(q_next, self._range_hi, out=q)
         return None
 
     def reachable(self, pos: np.ndarray, rot: np.ndarray | None = None) -> bool:
