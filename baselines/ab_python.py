@@ -20,6 +20,7 @@ episodes. ``--json PATH`` writes the figures with their provenance.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import statistics
@@ -80,10 +81,13 @@ class _Worker:
             stdout=subprocess.PIPE,
             text=True,
         )
-        where = Path(self._read()["mp_gym"]).resolve()
-        if tree.resolve() not in where.parents:
+        try:
+            where = Path(self._read()["mp_gym"]).resolve()
+            if tree.resolve() not in where.parents:
+                raise RuntimeError(f"the worker for {tree} imported mp_gym from {where}")
+        except BaseException:
             self.close()
-            raise RuntimeError(f"the worker for {tree} imported mp_gym from {where}")
+            raise
 
     def _read(self) -> dict:
         line = self.proc.stdout.readline()
@@ -97,8 +101,15 @@ class _Worker:
         return self._read()
 
     def close(self) -> None:
-        self.proc.stdin.close()
-        self.proc.wait(timeout=60)
+        """End the worker (its stdin closed ends its loop); one that does not end is killed."""
+        with contextlib.suppress(BrokenPipeError):
+            self.proc.stdin.close()
+        self.proc.stdout.close()
+        try:
+            self.proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
 
 
 def export(rev: str, into: Path) -> str:
@@ -122,9 +133,10 @@ def export(rev: str, into: Path) -> str:
 
 def compare(old_tree: Path, envs, pairs: int) -> dict[str, dict]:
     """Per env: both codes' Python per tick over ``pairs`` seeds, run alternately."""
-    old, new = _Worker(old_tree), _Worker(ROOT)
     out = {}
-    try:
+    with contextlib.ExitStack() as workers:  # each worker closed, whatever fails
+        old = workers.enter_context(contextlib.closing(_Worker(old_tree)))
+        new = workers.enter_context(contextlib.closing(_Worker(ROOT)))
         for env_id in envs:
             olds, news, same = [], [], True
             for seed in range(pairs):
@@ -144,9 +156,6 @@ def compare(old_tree: Path, envs, pairs: int) -> dict[str, dict]:
                 "pairs": pairs,
                 "same_trajectories": same,
             }
-    finally:
-        old.close()
-        new.close()
     return out
 
 

@@ -48,3 +48,13 @@ def test_what_cannot_be_compared_is_a_usage_error(capsys, argv, named):
         ab_python.main(argv)
     assert exc.value.code == 2
     assert named in capsys.readouterr().err
+
+
+def test_a_tree_without_the_bench_episode_ends_with_a_message(tmp_path, capfd):
+    # an mp_gym older than mp_gym.bench._episode: its worker fails on import, and the comparison
+    # says which tree's worker ended instead of hanging on its output
+    (tmp_path / "mp_gym").mkdir()
+    (tmp_path / "mp_gym" / "__init__.py").write_text("")
+    with pytest.raises(RuntimeError, match="ended"):
+        ab_python.compare(tmp_path, ["GraspRobustness-Melfa-v0"], 2)
+    assert "mp_gym.bench" in capfd.readouterr().err
