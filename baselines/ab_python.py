@@ -93,11 +93,17 @@ class _Worker:
         line = self.proc.stdout.readline()
         if not line:
             raise RuntimeError(f"the worker for {self.tree} ended (its error is above)")
-        return json.loads(line)
+        try:
+            return json.loads(line)
+        except json.JSONDecodeError:  # something in that tree printed to stdout
+            raise RuntimeError(f"the worker for {self.tree} printed {line.strip()!r}") from None
 
     def episode(self, env_id: str, seed: int) -> dict:
-        self.proc.stdin.write(f"{env_id} {seed}\n")
-        self.proc.stdin.flush()
+        try:
+            self.proc.stdin.write(f"{env_id} {seed}\n")
+            self.proc.stdin.flush()
+        except BrokenPipeError:
+            raise RuntimeError(f"the worker for {self.tree} ended (its error is above)") from None
         return self._read()
 
     def close(self) -> None:

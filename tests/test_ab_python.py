@@ -58,3 +58,11 @@ def test_a_tree_without_the_bench_episode_ends_with_a_message(tmp_path, capfd):
     with pytest.raises(RuntimeError, match="ended"):
         ab_python.compare(tmp_path, ["GraspRobustness-Melfa-v0"], 2)
     assert "mp_gym.bench" in capfd.readouterr().err
+
+
+def test_a_worker_that_prints_to_stdout_is_a_message(tmp_path):
+    # the protocol is one JSON line an answer: a tree whose import prints is named, not parsed
+    (tmp_path / "mp_gym").mkdir()
+    (tmp_path / "mp_gym" / "__init__.py").write_text("print('hello')\n")
+    with pytest.raises(RuntimeError, match="printed 'hello'"):
+        ab_python.compare(tmp_path, ["GraspRobustness-Melfa-v0"], 2)
