@@ -23,6 +23,11 @@ table and checks it):
 ``import mp_gym`` reads and checks ASMs and registers the envs without importing MuJoCo.
 """
 
+# First of all, before anything imports NumPy: the CPU-chosen kernels pinned (mp_gym/numerics.py)
+from mp_gym.numerics import pin as _pin_numerics
+
+_pin_numerics()
+
 from mp_gym import embodiments
 from mp_gym.asm import ASM, load_asm
 from mp_gym.errors import (

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from mp_gym import numerics
 from mp_gym.seeding import perturbation
 
 #: The repository the package lives in when it is a source checkout (editable install).
@@ -81,7 +82,8 @@ def provenance(
     command: str | None = None,
 ) -> dict[str, Any]:
     """The provenance of a result: ``commit``, ``dirty``, ``command`` (default: this process's
-    ``sys.argv``), ``cpu``, ``python``, ``mujoco`` and ``numpy`` versions, ``seeds``,
+    ``sys.argv``), ``cpu``, ``python``, ``mujoco`` and ``numpy`` versions, ``numerics`` (the
+    CPU-chosen kernels this process runs, :func:`mp_gym.numerics.status`), ``seeds``,
     ``workers``, ``wall_s`` and ``perturb`` (``MPGYM_PERTURB``'s N, or ``None``)."""
     commit, dirty = git_state()
     return {
@@ -92,6 +94,7 @@ def provenance(
         "python": platform.python_version(),
         "mujoco": _version("mujoco"),
         "numpy": _version("numpy"),
+        "numerics": numerics.status(),
         "seeds": None if seeds is None else [int(s) for s in seeds],
         "workers": workers,
         "wall_s": None if wall_s is None else round(float(wall_s), 2),

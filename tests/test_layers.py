@@ -25,7 +25,8 @@ MAY_IMPORT = {
     "outputs": {"errors"},  # where a command writes, checked before it runs
     "geometry": set(),
     "seeding": {"errors"},
-    "provenance": {"seeding"},
+    "numerics": set(),  # stdlib only: it runs before NumPy loads
+    "provenance": {"numerics", "seeding"},
     # abstract: the paradigm, MuJoCo-free
     "vocabulary": {"errors"},
     "asm": {"errors", "vocabulary"},
@@ -117,7 +118,7 @@ MAY_IMPORT = {
         "translation",  # check: a plan's --set bindings, with or without an embodiment
         "vocabulary",
     },
-    "__init__": {"asm", "embodiments", "envs", "errors", "rollout", "vocabulary"},
+    "__init__": {"asm", "embodiments", "envs", "errors", "numerics", "rollout", "vocabulary"},
 }
 
 

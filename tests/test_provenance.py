@@ -18,6 +18,7 @@ KEYS = {
     "python",
     "mujoco",
     "numpy",
+    "numerics",
     "seeds",
     "workers",
     "wall_s",
