@@ -31,6 +31,8 @@ from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
 
+import mp_gym.numerics  # noqa: F401  (first: pins the CPU-chosen kernels before NumPy loads)
+
 import numpy as np
 
 from mp_gym.envs.registration import env_id_argument

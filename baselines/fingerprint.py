@@ -26,6 +26,8 @@ import json
 import sys
 from pathlib import Path
 
+import mp_gym.numerics  # noqa: F401  (first: pins the CPU-chosen kernels before NumPy loads)
+
 import numpy as np
 
 RANDOM_ACTIONS = 6

@@ -23,6 +23,8 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+import mp_gym.numerics  # noqa: F401  (first: pins the CPU-chosen kernels before NumPy loads)
+
 import numpy as np
 
 #: The plan believes the can at (0.05, 0.0); the real can stands OFFSET metres away along x.

@@ -18,6 +18,8 @@ import collections
 import json
 import time
 
+import mp_gym.numerics  # noqa: F401  (first: pins the CPU-chosen kernels before NumPy loads)
+
 import numpy as np
 
 from mp_gym.envs.tasks import HOUSEHOLD

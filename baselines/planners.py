@@ -18,6 +18,8 @@ A planner is ``reset(env, info)`` then ``act(env, obs, info) -> dict`` once per 
 
 from __future__ import annotations
 
+import mp_gym.numerics  # noqa: F401  (first: pins the CPU-chosen kernels before NumPy loads)
+
 import numpy as np
 
 from mp_gym.envs.spaces import MAX_YAW_DEG, tilt_to_normalised, to_normalised

@@ -28,6 +28,8 @@ import argparse
 import collections
 import time
 
+import mp_gym.numerics
+
 import gymnasium as gym
 import mujoco
 

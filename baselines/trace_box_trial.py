@@ -18,6 +18,8 @@ import argparse
 import json
 import time
 
+import mp_gym.numerics  # noqa: F401  (first: pins the CPU-chosen kernels before NumPy loads)
+
 import mujoco
 import numpy as np
 

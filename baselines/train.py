@@ -47,6 +47,8 @@ import sys
 import time
 from pathlib import Path
 
+import mp_gym.numerics  # noqa: F401  (first: pins the CPU-chosen kernels before NumPy loads)
+
 import gymnasium as gym
 import numpy as np
 

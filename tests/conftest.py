@@ -3,6 +3,8 @@
 import socket
 import threading
 
+import mp_gym.numerics  # noqa: F401  (first: pins the CPU-chosen kernels before NumPy loads)
+
 import pytest
 
 
