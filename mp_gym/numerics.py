@@ -141,6 +141,14 @@ def pin() -> str:
     return _outcome
 
 
+def worker_environment() -> dict[str, str]:
+    """The variables of this module that this process holds, for workers that do not inherit
+    its environment (a Ray cluster's): with them they run what it runs."""
+    return {
+        name: os.environ[name] for name in (*PINNED, NUMPY_FEATURES, OPT_OUT) if name in os.environ
+    }
+
+
 def blas_core() -> str | None:
     """The kernel set the OpenBLAS that NumPy loaded runs (``Haswell``, ``SkylakeX``, ...), read
     from the library itself; None where NumPy is not loaded or its BLAS is not OpenBLAS."""

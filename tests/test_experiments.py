@@ -64,6 +64,25 @@ def test_a_small_sweep_on_a_local_ray_instance():
     assert summary["embodiments"]["melfa"]["runs"] == 1
 
 
+def test_ray_workers_are_given_the_kernels_this_process_runs(monkeypatch):
+    ray = pytest.importorskip("ray")
+    from mp_gym.experiments.runner import _ray_map
+
+    # an instance that runs already: its workers start from the environment it had then, as a
+    # cluster's start from their own; the variables set after it reach them only with the tasks
+    ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False, _node_ip_address="127.0.0.1")
+    try:
+        monkeypatch.setenv("OPENBLAS_CORETYPE", "Sandybridge")
+        monkeypatch.setenv("MPGYM_NATIVE_NUMERICS", "0")
+        specs = [{"name": "OPENBLAS_CORETYPE"}, {"name": "MPGYM_NATIVE_NUMERICS"}]
+        results, _ = _ray_map(
+            lambda spec: {"value": os.environ.get(spec["name"])}, specs, [0, 1], None, False, "env"
+        )
+    finally:
+        ray.shutdown()
+    assert [r["value"] for r in results] == ["Sandybridge", "0"]
+
+
 # -- canned trials --------------------------------------------------------------------------------
 
 #: attempts per object of each strategy in the canned box-emptying runs (a test may change them)

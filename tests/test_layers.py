@@ -83,6 +83,7 @@ MAY_IMPORT = {
         "embodiments",
         "envs",
         "errors",
+        "numerics",  # a Ray cluster's workers are given the pinned kernels
         "outputs",
         "paths",
         "provenance",

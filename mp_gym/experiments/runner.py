@@ -21,6 +21,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import ModuleType
 
+from mp_gym import numerics
 from mp_gym.errors import MpGymError
 from mp_gym.experiments import experiment
 from mp_gym.outputs import check_out_dir
@@ -212,6 +213,9 @@ def _ray_map(
         ray.init(address=address, include_dashboard=False, log_to_driver=False)
     try:
         remote = ray.remote(_timed)
+        pinned = numerics.worker_environment()
+        if pinned:  # a cluster's workers do not inherit this process's environment
+            remote = remote.options(runtime_env={"env_vars": pinned})
         pending = {remote.remote(function, specs[i]): i for i in order}
         results: list[dict | None] = [None] * len(specs)
         seconds = [0.0] * len(specs)
