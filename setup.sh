@@ -7,9 +7,10 @@ PYTHON=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
 fi
-.venv/bin/python -m pip install -q --disable-pip-version-check "torch==2.13.0" 2>&1 | grep -v "is ignored" || true
+# constraints.txt: the exact versions the committed results were made with
+.venv/bin/python -m pip install -q --disable-pip-version-check -c constraints.txt "torch==2.13.0" 2>&1 | grep -v "is ignored" || true
 # the third robot is a plugin package of its own (examples/mpgym_ur5e_sdh), installed beside mp-gym
-.venv/bin/python -m pip install -q --disable-pip-version-check -e ".[dev,ray,train]" -e examples/mpgym_ur5e_sdh 2>&1 | grep -v "is ignored" || true
+.venv/bin/python -m pip install -q --disable-pip-version-check -c constraints.txt -e ".[dev,ray,train]" -e examples/mpgym_ur5e_sdh 2>&1 | grep -v "is ignored" || true
 # Graphviz `dot`: `mp-gym draw -o X.svg|X.png` (optional: .md Mermaid output needs nothing).
 # Never fails the setup: skipped where apt-get is missing, not root, or offline.
 if ! command -v dot >/dev/null 2>&1 && command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
