@@ -10,12 +10,17 @@ qvel, ctrl, sensordata). Write one before a refactor, one after, and compare the
     python baselines/fingerprint.py --out after.json --compare before.json
 
 ``--compare`` prints, per env and seed, the first step whose hash differs (exit status 1 if any
-does). Equal fingerprints mean the same floating-point results on this machine and build only:
-other CPUs and BLAS kernels take other trajectories (the project's tests assert rates, not
-paths). A 1-ulp change of the arm's joint-speed scaling moves 16 of the 18 episodes of the
-default run; a change inside a phase that none of them reaches is invisible here, so add the
-experiment that runs it (e.g. ``mp-gym experiment box-empty --strategies vision`` against the
-committed records).
+does). Equal fingerprints mean the same floating-point results with the same kernels and
+versions: the file keeps its provenance, and a comparison with one made under other kernels
+(``numerics``) or other NumPy / MuJoCo versions says so, since those take other trajectories.
+``baselines/results/fingerprint.json`` is this commit's, on the AMD EPYC of the committed
+results, with the pinned kernels of :mod:`mp_gym.numerics` and the versions of
+``constraints.txt``: another machine with both should find every episode bitwise the same.
+
+A 1-ulp change of the arm's joint-speed scaling moves 16 of the 18 episodes of the default run;
+a change inside a phase that none of them reaches is invisible here, so add the experiment that
+runs it (e.g. ``mp-gym experiment box-empty --strategies vision`` against the committed
+records).
 """
 
 from __future__ import annotations
@@ -110,6 +115,36 @@ def differences(now: dict[str, list[str]], before: dict[str, list[str]]) -> dict
     return found
 
 
+#: What a fingerprint's trajectories depend on besides the code (its provenance's entries).
+MACHINE_KEYS = ("numpy", "mujoco", "python")
+
+
+def _episodes(document) -> dict | None:
+    """The episode -> hashes map of a fingerprint file (``--out``'s, or the bare map that files
+    before provenance held); None for anything else."""
+    if isinstance(document, dict) and set(document) == {"episodes", "provenance"}:
+        document = document["episodes"]
+    ok = isinstance(document, dict) and all(
+        isinstance(v, list) and all(isinstance(h, str) for h in v) for v in document.values()
+    )
+    return document if ok else None
+
+
+def machine_differences(now: dict, before: dict) -> list[str]:
+    """What the two provenances differ in that moves trajectories: the versions, the BLAS kernels
+    and NumPy's SIMD targets."""
+    found = [
+        f"{k} {before.get(k)} against {now.get(k)}"
+        for k in MACHINE_KEYS
+        if now.get(k) != before.get(k)
+    ]
+    a, b = now.get("numerics") or {}, before.get("numerics") or {}
+    for key in ("blas_core", "numpy_simd"):
+        if a.get(key) != b.get(key):
+            found.append(f"{key} {b.get(key)} against {a.get(key)}")
+    return found
+
+
 def main(argv=None) -> int:
     from mp_gym.envs import ENV_IDS
 
@@ -126,23 +161,25 @@ def main(argv=None) -> int:
     unknown = sorted(set(args.env or ()) - set(ENV_IDS))
     if unknown:
         parser.error(f"--env {unknown[0]}: not registered; one of {', '.join(ENV_IDS)}")
-    before = None
+    before, before_origin = None, {}
     if args.compare is not None:
         try:
-            before = json.loads(args.compare.read_text())
+            document = json.loads(args.compare.read_text())
         except (OSError, ValueError) as exc:
             parser.error(f"--compare {args.compare}: not a fingerprint file ({exc})")
-        if not (
-            isinstance(before, dict)
-            and all(
-                isinstance(v, list) and all(isinstance(h, str) for h in v) for v in before.values()
-            )
-        ):
+        before = _episodes(document)
+        if before is None:
             parser.error(f"--compare {args.compare}: expected what --out writes, episode -> hashes")
+        if "provenance" in document:
+            before_origin = document["provenance"]
+    from mp_gym.provenance import provenance
+
     prints = fingerprint(args.env or ENV_IDS, seeds)
+    origin = provenance(seeds=seeds)
     steps = sum(len(v) for v in prints.values())
     if args.out is not None:
-        args.out.write_text(json.dumps(prints, indent=0) + "\n")
+        document = {"episodes": prints, "provenance": origin}
+        args.out.write_text(json.dumps(document, indent=0) + "\n")
         print(f"wrote {args.out}: {len(prints)} episodes, {steps} steps")
     if before is None:
         return 0
@@ -150,6 +187,12 @@ def main(argv=None) -> int:
     for key, what in found.items():
         print(f"{key}: {what}")
     print("bitwise the same" if not found else f"{len(found)} of {len(prints)} episodes differ")
+    machine = machine_differences(origin, before_origin) if before_origin else []
+    if machine:
+        print(
+            "the other fingerprint ran on other numerics, which move trajectories too: "
+            + "; ".join(machine)
+        )
     return 1 if found else 0
 
 
