@@ -175,7 +175,8 @@ def blas_core() -> str | None:
             get = getattr(lib, symbol, None)
             if get is not None:
                 get.restype = ctypes.c_char_p
-                return get().decode("ascii", "replace")
+                name = get()
+                return name.decode("ascii", "replace") if name else None
     return None
 
 
@@ -184,11 +185,14 @@ def status() -> dict[str, Any]:
     ``numpy_simd`` (NumPy's dispatch targets in use) and the pinned variables as they are."""
     simd = None
     if "numpy" in sys.modules:
-        try:
-            from numpy._core import _multiarray_umath as umath
-        except ImportError:  # NumPy < 2
-            from numpy.core import _multiarray_umath as umath
-        simd = [t for t in umath.__cpu_dispatch__ if umath.__cpu_features__.get(t)]
+        try:  # NumPy's own record of its dispatch; a provenance must not fail for want of it
+            try:
+                from numpy._core import _multiarray_umath as umath
+            except ImportError:  # NumPy < 2
+                from numpy.core import _multiarray_umath as umath
+            simd = [t for t in umath.__cpu_dispatch__ if umath.__cpu_features__.get(t)]
+        except (ImportError, AttributeError):
+            simd = None
     names = (*PINNED, NUMPY_FEATURES, OPT_OUT)
     return {
         "outcome": _outcome,
