@@ -92,8 +92,9 @@ def plan(
     numpy_loaded: bool,
     numpy_version: str | None,
 ) -> tuple[dict[str, str], str]:
-    """What to set, and why: ``(variables, outcome)``; the variables are empty where nothing is
-    pinned, and never hold one that ``environ`` has already."""
+    """What to set, and why: ``(variables, outcome)``. They never replace a pinned variable
+    that ``environ`` holds already; a process too late to pin sets only
+    ``MPGYM_NATIVE_NUMERICS=parent``, and one that may not, nothing."""
     opt_out = environ.get(OPT_OUT, "")
     if opt_out == INHERITED:
         return {}, "not pinned: the parent process runs the native kernels"
