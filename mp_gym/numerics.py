@@ -19,10 +19,12 @@ Intel CPU since Haswell, every AMD since Zen):
 - ``NPY_DISABLE_CPU_FEATURES``: NumPy's AVX-512 loops off, only where the CPU has AVX-512.
 
 On the AMD EPYC the committed results come from, these are what the libraries choose by
-themselves (its fingerprints are the same with and without them), so they move nothing there;
-elsewhere they replace what a CPU would choose (SkylakeX's kernels on an AVX-512 Xeon, Zen's on
-an AMD that OpenBLAS recognises) by code that every CPU with AVX2 and FMA runs alike. Child
-processes (the experiments' workers, pytest-xdist's) inherit them.
+themselves (its fingerprints are the same with and without them), so they move nothing there.
+NumPy's OpenBLAS runs these Haswell kernels for its Zen and Skylake types too
+(``OPENBLAS_CORETYPE=Zen`` and ``=Skylake`` report ``Haswell``); what the pin replaces is an
+AVX-512 CPU's own (SkylakeX's and later kernels, NumPy's AVX-512 loops, torch's AVX-512 paths), by
+code that every CPU with AVX2 and FMA runs alike. Child processes (the experiments' workers,
+pytest-xdist's) inherit the variables.
 
 Nothing is pinned where ``MPGYM_NATIVE_NUMERICS=1`` asks for the native kernels, on other
 systems and CPUs, or where NumPy was imported first: its OpenBLAS has chosen already, and the
