@@ -382,6 +382,7 @@ def machine() -> dict[str, Any]:
         "mujoco": origin["mujoco"],
         "numpy": origin["numpy"],
         "gymnasium": gymnasium.__version__,
+        "numerics": origin["numerics"],
         "commit": origin["commit"],
         "dirty": origin["dirty"],
         "command": origin["command"],

@@ -10,6 +10,14 @@ from mp_gym.robot.spec import CONTROL_PERIOD
 GOAL = 0.9
 
 
+def _kernels(machine: dict[str, Any]) -> str:
+    """The OpenBLAS kernels a run used (``mp_gym.numerics``), where its machine record says."""
+    numerics = machine.get("numerics") or {}
+    if not numerics.get("blas_core"):
+        return ""
+    return f", OpenBLAS {numerics['blas_core']} kernels ({numerics.get('outcome')})"
+
+
 def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) -> str:
     """The benchmark as BENCHMARKS.md; ``before``: an earlier run to compare the ratios with."""
     m, s = result["machine"], result["settings"]
@@ -22,7 +30,7 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
         "",
         f"Machine: {m['cpu']}, {m['cores']} cores (shared: 1-min load {m['load_avg_1m']}), "
         f"{m['os']}; Python {m['python']}, MuJoCo {m['mujoco']}, NumPy {m['numpy']}, "
-        f"Gymnasium {m['gymnasium']}; commit {str(m.get('commit'))[:10]}"
+        f"Gymnasium {m['gymnasium']}{_kernels(m)}; commit {str(m.get('commit'))[:10]}"
         f"{' (uncommitted changes)' if m.get('dirty') else ''}; {m['date']}.",
         "",
         "**ratio** = physics steps/s inside `env.step` (scripted pick, place, release, push, "

@@ -38,6 +38,7 @@ def test_bench_one_env_writes_json_and_markdown(tmp_path):
     assert env["replay_exact"] is True and env["deterministic"] is True
     for key in ("cpu", "cores", "python", "mujoco", "date", "commit", "dirty", "command"):
         assert key in result["machine"]
+    assert result["machine"]["numerics"]["outcome"]  # the kernels the figures came from
     assert "GraspRobustness-Melfa-v0" in md.read_text()
 
 
