@@ -10,8 +10,8 @@ of its transcendental functions, and torch (the learners) dispatches its kernels
 CPU as well. MuJoCo's wheel has one code path (AVX, no FMA, no CPU dispatch), and glibc's libm
 picks its FMA variants on every CPU that has FMA.
 
-So ``import mp_gym``, when it comes before NumPy's, sets on Linux x86-64 with AVX2 and FMA (every
-Intel CPU since Haswell, every AMD since Zen):
+So ``import mp_gym``, when it comes before NumPy's, sets on Linux x86-64 with AVX2 and FMA
+(Intel's Core and Xeon CPUs since Haswell, AMD's since Zen):
 
 - ``OPENBLAS_CORETYPE=Haswell``: OpenBLAS's AVX2 + FMA kernels;
 - ``MKL_CBWR=AVX2``, ``ATEN_CPU_CAPABILITY=avx2``, ``ONEDNN_MAX_CPU_ISA=AVX2``: torch's BLAS
@@ -29,8 +29,8 @@ pytest-xdist's) inherit the variables.
 Nothing is pinned where ``MPGYM_NATIVE_NUMERICS=1`` asks for the native kernels, on other
 systems and CPUs, or where NumPy was imported first: its OpenBLAS has chosen already, and the
 process then sets ``MPGYM_NATIVE_NUMERICS=parent`` so that the workers it starts run what it runs.
-A variable already in the environment is left as it is. :func:`status`
-says what this process runs, and every result's provenance records it.
+A variable already in the environment is left as it is. :func:`status` says what this process
+runs, and every result's provenance records it.
 
 This module imports nothing but the standard library: it runs before NumPy is imported.
 """
