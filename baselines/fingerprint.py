@@ -170,7 +170,7 @@ def main(argv=None) -> int:
         before = _episodes(document)
         if before is None:
             parser.error(f"--compare {args.compare}: expected what --out writes, episode -> hashes")
-        if "provenance" in document:
+        if isinstance(document.get("provenance"), dict):
             before_origin = document["provenance"]
     from mp_gym.provenance import provenance
 

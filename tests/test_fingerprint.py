@@ -58,6 +58,17 @@ def test_a_file_that_is_no_fingerprint_is_a_usage_error(tmp_path, capsys, text):
     assert "--compare" in capsys.readouterr().err
 
 
+def test_a_provenance_that_is_no_record_is_left_unread(tmp_path, capsys):
+    out = tmp_path / "a.json"
+    assert fingerprint.main(["--env", ENV, "--seeds", "0", "--out", str(out)]) == 0
+    odd = tmp_path / "odd.json"
+    odd.write_text(
+        json.dumps({"episodes": json.loads(out.read_text())["episodes"], "provenance": ["x"]})
+    )
+    assert fingerprint.main(["--env", ENV, "--seeds", "0", "--compare", str(odd)]) == 0
+    assert "bitwise the same" in capsys.readouterr().out
+
+
 def test_a_bare_map_of_an_earlier_fingerprint_still_compares(tmp_path, capsys):
     out = tmp_path / "a.json"
     assert fingerprint.main(["--env", ENV, "--seeds", "0", "--out", str(out)]) == 0
