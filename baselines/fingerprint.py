@@ -130,6 +130,11 @@ def _episodes(document) -> dict | None:
     return document if ok else None
 
 
+def _numerics(origin: dict) -> dict:
+    value = origin.get("numerics")
+    return value if isinstance(value, dict) else {}  # a hand-edited file: nothing to read
+
+
 def machine_differences(now: dict, before: dict) -> list[str]:
     """What the two provenances differ in that moves trajectories: the versions, the BLAS kernels
     and NumPy's SIMD targets."""
@@ -138,7 +143,7 @@ def machine_differences(now: dict, before: dict) -> list[str]:
         for k in MACHINE_KEYS
         if now.get(k) != before.get(k)
     ]
-    a, b = now.get("numerics") or {}, before.get("numerics") or {}
+    a, b = _numerics(now), _numerics(before)
     for key in ("blas_core", "numpy_simd"):
         if a.get(key) != b.get(key):
             found.append(f"{key} {b.get(key)} against {a.get(key)}")

@@ -91,6 +91,10 @@ def test_other_numerics_are_named_beside_the_difference():
         "numerics": {"blas_core": "SkylakeX", "numpy_simd": ["X86_V3", "X86_V4"]},
     }
     assert fingerprint.machine_differences(now, now) == []
+    assert fingerprint.machine_differences(now, {**now, "numerics": "x"}) == [
+        "blas_core None against Haswell",
+        "numpy_simd None against ['X86_V3']",
+    ]
     assert fingerprint.machine_differences(now, other) == [
         "numpy 2.5.0 against 2.4.6",
         "blas_core SkylakeX against Haswell",
