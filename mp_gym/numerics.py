@@ -55,6 +55,8 @@ PINNED = {
 NUMPY_FEATURES = "NPY_DISABLE_CPU_FEATURES"
 #: ``MPGYM_NATIVE_NUMERICS`` as a process that could not pin leaves it for its children.
 INHERITED = "parent"
+#: Every variable this module sets or reads: what a worker needs to run what its parent runs.
+VARIABLES = (*PINNED, NUMPY_FEATURES, OPT_OUT)
 
 #: What :func:`pin` did in this process, for :func:`status`.
 _outcome = "not pinned: mp_gym.numerics.pin() did not run"
@@ -147,9 +149,7 @@ def pin() -> str:
 def worker_environment() -> dict[str, str]:
     """The variables of this module that this process holds, for workers that do not inherit
     its environment (a Ray cluster's): with them they run what it runs."""
-    return {
-        name: os.environ[name] for name in (*PINNED, NUMPY_FEATURES, OPT_OUT) if name in os.environ
-    }
+    return {name: os.environ[name] for name in VARIABLES if name in os.environ}
 
 
 def blas_core() -> str | None:
@@ -196,10 +196,9 @@ def status() -> dict[str, Any]:
             simd = [t for t in umath.__cpu_dispatch__ if umath.__cpu_features__.get(t)]
         except (ImportError, AttributeError):
             simd = None
-    names = (*PINNED, NUMPY_FEATURES, OPT_OUT)
     return {
         "outcome": _outcome,
         "blas_core": blas_core(),
         "numpy_simd": simd,
-        "environment": {name: os.environ.get(name) for name in names},
+        "environment": {name: os.environ.get(name) for name in VARIABLES},
     }

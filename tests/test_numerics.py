@@ -14,7 +14,7 @@ from mp_gym import numerics
 LINUX_X86 = {"system": "Linux", "machine": "x86_64"}
 AVX2 = frozenset({"sse4_2", "avx", "avx2", "fma"})
 AVX512 = AVX2 | {"avx512f", "avx512bw"}
-NAMES = (*numerics.PINNED, numerics.NUMPY_FEATURES, numerics.OPT_OUT)
+NAMES = numerics.VARIABLES
 
 
 def _host():
