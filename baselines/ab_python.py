@@ -9,6 +9,7 @@ that each pair meets the same hour::
 
     python baselines/ab_python.py becc3f7
     python baselines/ab_python.py becc3f7 --envs GraspRobustness-Melfa-v0 --pairs 40
+    python baselines/ab_python.py HEAD --old-python OTHER_VENV/bin/python   # two interpreters
 
 Per env it prints the mean Python per tick (the step calls' wall time less MuJoCo's step timer,
 as the bench computes it) of each code, their difference with its 95 % bootstrap interval over the
@@ -23,6 +24,7 @@ import argparse
 import contextlib
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -47,7 +49,8 @@ import gymnasium as gym
 import mp_gym
 from mp_gym.bench import _episode
 envs = {}
-print(json.dumps({"mp_gym": mp_gym.__file__}), flush=True)
+print(json.dumps({"mp_gym": mp_gym.__file__, "python": sys.version.split()[0],
+                  "executable": sys.executable}), flush=True)
 for line in sys.stdin:
     env_id, seed = line.split()
     if env_id not in envs:
@@ -67,14 +70,14 @@ for line in sys.stdin:
 
 
 class _Worker:
-    """A Python process importing mp_gym from ``tree``, answering episodes one at a time."""
+    """A ``python`` process importing mp_gym from ``tree``, answering episodes one at a time."""
 
-    def __init__(self, tree: Path) -> None:
+    def __init__(self, tree: Path, python: str = sys.executable) -> None:
         self.tree = tree
         paths = [str(tree), str(tree / PLUGIN)]
         env = dict(os.environ, PYTHONPATH=os.pathsep.join(paths))
         self.proc = subprocess.Popen(
-            [sys.executable, "-c", WORKER],
+            [python, "-c", WORKER],
             cwd=tree,
             env=env,
             stdin=subprocess.PIPE,
@@ -82,7 +85,8 @@ class _Worker:
             text=True,
         )
         try:
-            where = Path(self._read()["mp_gym"]).resolve()
+            self.info = self._read()
+            where = Path(self.info["mp_gym"]).resolve()
             if tree.resolve() not in where.parents:
                 raise RuntimeError(f"the worker for {tree} imported mp_gym from {where}")
         except BaseException:
@@ -133,16 +137,25 @@ def export(rev: str, into: Path) -> str:
         ["git", "archive", "-o", str(archive), commit.stdout.strip()], cwd=ROOT, check=True
     )
     with tarfile.open(archive) as tar:
-        tar.extractall(into / "tree", filter="data")
+        # the "data" filter (Python 3.11.4 and later) refuses links out of the tree; the archive
+        # is this repository's own, so where Python lacks it, plain extraction is as safe
+        safe = {"filter": "data"} if hasattr(tarfile, "data_filter") else {}
+        tar.extractall(into / "tree", **safe)
     return commit.stdout.strip()
 
 
-def compare(old_tree: Path, envs, pairs: int) -> dict[str, dict]:
-    """Per env: both codes' Python per tick over ``pairs`` seeds, run alternately."""
-    out = {}
+def compare(old_tree: Path, envs, pairs: int, old_python: str = sys.executable) -> dict[str, dict]:
+    """Per env (``envs``): both codes' Python per tick over ``pairs`` seeds, run alternately;
+    the old code under ``old_python``, the new under this interpreter (``interpreters``: each
+    side's version and executable)."""
+    out: dict[str, dict] = {}
     with contextlib.ExitStack() as workers:  # each worker closed, whatever fails
-        old = workers.enter_context(contextlib.closing(_Worker(old_tree)))
+        old = workers.enter_context(contextlib.closing(_Worker(old_tree, old_python)))
         new = workers.enter_context(contextlib.closing(_Worker(ROOT)))
+        interpreters = {
+            side: {k: worker.info[k] for k in ("python", "executable")}
+            for side, worker in (("old", old), ("new", new))
+        }
         for env_id in envs:
             olds, news, same = [], [], True
             for seed in range(pairs):
@@ -162,7 +175,7 @@ def compare(old_tree: Path, envs, pairs: int) -> dict[str, dict]:
                 "pairs": pairs,
                 "same_trajectories": same,
             }
-    return out
+    return {"envs": out, "interpreters": interpreters}
 
 
 def _env_ids(text: str) -> list[str]:
@@ -184,19 +197,35 @@ def main(argv=None) -> int:
     )
     parser.add_argument("--pairs", type=int, default=20, help="seeds per env (default 20)")
     parser.add_argument("--json", type=Path, help="write the figures and provenance here")
+    parser.add_argument(
+        "--old-python",
+        default=sys.executable,
+        metavar="PATH",
+        help="the interpreter that runs REV, with mp-gym's dependencies installed (default: "
+        "this one); with REV HEAD, two interpreters on the same code",
+    )
     args = parser.parse_args(argv)
     if args.pairs < 2:
         parser.error(f"--pairs must be at least 2 (an interval needs two pairs), got {args.pairs}")
+    if shutil.which(args.old_python) is None:
+        parser.error(f"--old-python {args.old_python!r} is no executable (give a python's path)")
     with tempfile.TemporaryDirectory(prefix="ab_python_") as tmp:
         try:
             commit = export(args.rev, Path(tmp))
         except ValueError as exc:
             parser.error(str(exc))
         try:
-            results = compare(Path(tmp) / "tree", args.envs, args.pairs)
+            compared = compare(Path(tmp) / "tree", args.envs, args.pairs, args.old_python)
         except RuntimeError as exc:  # e.g. a commit older than the bench's mp_gym.bench._episode
             parser.exit(1, f"{parser.prog}: {exc}\n")
+    results, interpreters = compared["envs"], compared["interpreters"]
+    old, new = interpreters["old"], interpreters["new"]
     print(f"Python per control tick, {commit[:10]} (old) against this tree (new), paired:")
+    if old != new:
+        print(
+            f"  old under {old['executable']} ({old['python']}), new under {new['executable']} "
+            f"({new['python']})"
+        )
     for env_id, r in results.items():
         lo, hi = r["saved_interval"]
         print(
@@ -205,7 +234,12 @@ def main(argv=None) -> int:
             f"  same trajectories: {'yes' if r['same_trajectories'] else 'NO'}"
         )
     if args.json:
-        record = {"old_commit": commit, "envs": results, "provenance": provenance()}
+        record = {
+            "old_commit": commit,
+            "envs": results,
+            "interpreters": interpreters,
+            "provenance": provenance(),
+        }
         args.json.write_text(json.dumps(record, indent=2) + "\n")
         print(f"wrote {args.json}")
     return 0

@@ -32,6 +32,9 @@ def test_head_against_this_tree_runs_the_same_trajectories(tmp_path, capsys):
     lo, hi = melfa["saved_interval"]
     assert lo <= melfa["saved_us_per_tick"] <= hi
     assert len(record["old_commit"]) == 40
+    # both sides ran this interpreter (no --old-python): the record says which
+    assert record["interpreters"]["old"] == record["interpreters"]["new"]
+    assert record["interpreters"]["new"]["python"] == sys.version.split()[0]
     assert "GraspRobustness-Melfa-v0" in capsys.readouterr().out
 
 
@@ -41,6 +44,7 @@ def test_head_against_this_tree_runs_the_same_trajectories(tmp_path, capsys):
         (["no-such-rev"], "no-such-rev"),
         (["HEAD", "--pairs", "1"], "--pairs"),
         (["HEAD", "--envs", "Grasp-Melfa"], "env ID"),
+        (["HEAD", "--old-python", "/no/such/python"], "--old-python"),
     ],
 )
 def test_what_cannot_be_compared_is_a_usage_error(capsys, argv, named):
