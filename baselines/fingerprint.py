@@ -194,10 +194,9 @@ def main(argv=None) -> int:
     print("bitwise the same" if not found else f"{len(found)} of {len(prints)} episodes differ")
     machine = machine_differences(origin, before_origin) if before_origin else []
     if machine:
-        print(
-            "the other fingerprint ran on other numerics, which move trajectories too: "
-            + "; ".join(machine)
-        )
+        # the versions and kernels can move trajectories as code does; where they did not, say so
+        told = "which can move trajectories" if found else "and its trajectories are these"
+        print(f"the other fingerprint ran on other numerics, {told}: " + "; ".join(machine))
     return 1 if found else 0
 
 
