@@ -19,6 +19,11 @@ import numpy as np
 from mp_gym.errors import ParameterError, UnknownNameError, choices
 from mp_gym.robot.spec import RobotSpec
 
+# The tick's products and reductions called as ndarray.dot and the ufuncs' reduce: the same C
+# functions as np.dot and ndarray.max, bit for bit, without np.dot's Python-level dispatcher
+# and max's wrapper in numpy._core._methods (0.2 us a call, a tick making six).
+_max = np.maximum.reduce
+
 _OBJ_WHAT = {
     mujoco.mjtObj.mjOBJ_JOINT: "joint",
     mujoco.mjtObj.mjOBJ_ACTUATOR: "actuator",
@@ -229,10 +234,10 @@ class Arm:
         Cholesky (a numerically negligible damping keeps it defined at a singularity)."""
         mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self._site)
         jac = self._jac
-        np.dot(jac, jac.T, out=self._jjt_w)
+        jac.dot(jac.T, out=self._jjt_w)
         self._jjt_w += self._tiny_eye
         mujoco.mju_cholFactor(self._jjt_w, 0.0)
-        np.dot(jac, efforts, out=self._b_w)
+        jac.dot(efforts, out=self._b_w)
         mujoco.mju_cholSolve(self._w, self._jjt_w, self._b_w)
         return self._w
 
@@ -344,19 +349,19 @@ class Arm:
         if self._null_gain != 1.0:  # z * 1.0 is z: skip the call at the default gain
             z *= self._null_gain
         b = self._b
-        np.dot(jac, z, out=b)
+        jac.dot(z, out=b)
         np.subtract(tw, b, out=b)
         jjt = self._jjt
-        np.dot(jac, jac.T, out=jjt)
+        jac.dot(jac.T, out=jjt)
         jjt += self._damp_eye
         mujoco.mju_cholFactor(jjt, 0.0)
         mujoco.mju_cholSolve(self._x, jjt, b)
         qdot = self._qdot
-        np.dot(jac.T, self._x, out=qdot)
+        jac.T.dot(self._x, out=qdot)
         qdot += z
         buf = self._buf
         np.abs(qdot, out=buf)
-        peak = buf.max()
+        peak = _max(buf)
         if peak > self.max_joint_speed:
             qdot *= self.max_joint_speed * dt / peak
         else:

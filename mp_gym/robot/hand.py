@@ -33,6 +33,8 @@ from mp_gym.robot.sensors import ReadFilters
 from mp_gym.robot.spec import RobotSpec
 from mp_gym.vocabulary import PRESHAPE_ALIASES, Preshape, parse_preshape
 
+_sum, _min = np.add.reduce, np.minimum.reduce  # ndarray.sum / .min unwrapped (as in arm.py)
+
 
 def _view(array: np.ndarray, index) -> np.ndarray | None:
     """``array[index]`` as a view made once, where ``index`` is a slice (a fancy index copies)."""
@@ -282,7 +284,7 @@ class Hand:
                 mean /= len(others)
                 np.subtract(thumb, mean, out=diff)
             np.multiply(diff, diff, out=diff)
-            return math.sqrt(diff.sum(axis=1).min())
+            return math.sqrt(_min(_sum(diff, 1)))  # diff.sum(axis=1).min(), unwrapped
         xpos = d.site_xpos
         sites = self._touch_sites
         if len(sites) == 1:
@@ -454,7 +456,7 @@ class Hand:
             if closing:
                 length = self._lengths()
                 if not self._saturate:
-                    np.dot(self._grip_sum, self._touch(), out=self._force)
+                    self._grip_sum.dot(self._touch(), out=self._force)
                     force = self._force.tolist()
                     thr = self.contact_threshold
                     for k, fingers in enumerate(self._fingers_of_act):
