@@ -3,8 +3,17 @@
 # torch is installed first and pinned: an unpinned torch would pull a multi-GB CUDA build.
 set -euo pipefail
 cd "$(dirname "$0")"
-PYTHON=${PYTHON:-python3}
+# The interpreter: $PYTHON if set; else the system's own Python 3.11 where it can make a venv
+# (Debian's: built with PGO and LTO, libpython linked in; 9-10 % less Python per control tick
+# than pyenv's default build, the same trajectories bit for bit: docs/speed.md); else python3.
+if [ -z "${PYTHON:-}" ]; then
+  PYTHON=python3
+  if [ -x /usr/bin/python3.11 ] && /usr/bin/python3.11 -c "import ensurepip, venv" 2>/dev/null; then
+    PYTHON=/usr/bin/python3.11
+  fi
+fi
 if [ ! -x .venv/bin/python ]; then
+  echo "setup: .venv from $PYTHON ($("$PYTHON" --version 2>&1))" >&2
   "$PYTHON" -m venv .venv
 fi
 # constraints.txt: the exact versions the committed results were made with
