@@ -102,6 +102,22 @@ def test_other_numerics_are_named_beside_the_difference():
     ]
 
 
+def test_other_versions_with_the_same_trajectories_are_named_as_such(tmp_path, capsys):
+    # another interpreter build that runs the same episodes is no cause for alarm: the message
+    # names the difference and says the trajectories are these
+    out = tmp_path / "a.json"
+    assert fingerprint.main(["--env", ENV, "--seeds", "0", "--out", str(out)]) == 0
+    document = json.loads(out.read_text())
+    document["provenance"]["python"] = "3.11.0"
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps(document))
+    capsys.readouterr()
+    assert fingerprint.main(["--env", ENV, "--seeds", "0", "--compare", str(other)]) == 0
+    printed = capsys.readouterr().out
+    assert "bitwise the same" in printed and "and its trajectories are these" in printed
+    assert "python 3.11.0 against" in printed
+
+
 COMMITTED = Path(__file__).resolve().parents[1] / "baselines" / "results" / "fingerprint.json"
 
 
@@ -119,19 +135,3 @@ def test_this_machine_runs_the_committed_trajectories(capsys):
             f"not the committed fingerprint's numerics: {origin['numerics']['outcome']}, {other}"
         )
     assert fingerprint.main(["--compare", str(COMMITTED)]) == 0, capsys.readouterr().out
-
-
-def test_other_versions_with_the_same_trajectories_are_named_as_such(tmp_path, capsys):
-    # another interpreter build that runs the same episodes is no cause for alarm: the message
-    # names the difference and says the trajectories are these
-    out = tmp_path / "a.json"
-    assert fingerprint.main(["--env", ENV, "--seeds", "0", "--out", str(out)]) == 0
-    document = json.loads(out.read_text())
-    document["provenance"]["python"] = "3.11.0"
-    other = tmp_path / "other.json"
-    other.write_text(json.dumps(document))
-    capsys.readouterr()
-    assert fingerprint.main(["--env", ENV, "--seeds", "0", "--compare", str(other)]) == 0
-    printed = capsys.readouterr().out
-    assert "bitwise the same" in printed and "and its trajectories are these" in printed
-    assert "python 3.11.0 against" in printed
