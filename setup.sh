@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 # The interpreter: $PYTHON if set; else the system's own Python 3.11 where it can make a venv
-# (Debian's: built with PGO and LTO, libpython linked in; 5-10 % less Python per control tick
+# (Debian's: built with PGO and LTO, libpython linked in; 4-10 % less Python per control tick
 # than pyenv's default build, the same trajectories bit for bit: docs/speed.md); else python3.
 if [ -z "${PYTHON:-}" ]; then
   PYTHON=python3
