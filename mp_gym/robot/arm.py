@@ -21,7 +21,7 @@ from mp_gym.robot.spec import RobotSpec
 
 # The tick's products and reductions called as ndarray.dot and the ufuncs' reduce: the same C
 # functions as np.dot and ndarray.max, bit for bit, without np.dot's Python-level dispatcher
-# and max's wrapper in numpy._core._methods (0.2 us a call, a tick making six).
+# and max's wrapper in numpy._core._methods (0.2 us a call; a Cartesian tick makes four).
 _max = np.maximum.reduce
 
 _OBJ_WHAT = {
