@@ -366,7 +366,9 @@ def bench_experiment(name: str, *, trials: int = 1, workers=(1, 2)) -> dict[str,
 
 def machine() -> dict[str, Any]:
     """Where the figures come from: the provenance (commit, command, CPU, versions) and the
-    machine's cores, load, OS and the date."""
+    machine's cores, load, OS, interpreter and the date. The interpreter is named by its file
+    and build: two builds of one Python version run a tick's Python 4-10 % apart
+    (``docs/speed.md``), the physics not at all."""
     import gymnasium
 
     from mp_gym.provenance import provenance
@@ -379,6 +381,8 @@ def machine() -> dict[str, Any]:
         "load_avg_1m": round(load[0], 2),
         "os": platform.platform(),
         "python": origin["python"],
+        "interpreter": f"{os.path.realpath(sys.executable)}, built "
+        f"{' '.join(platform.python_build())} with {platform.python_compiler()}",
         "mujoco": origin["mujoco"],
         "numpy": origin["numpy"],
         "gymnasium": gymnasium.__version__,

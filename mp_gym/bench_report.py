@@ -18,6 +18,11 @@ def _kernels(machine: dict[str, Any]) -> str:
     return f", OpenBLAS {numerics['blas_core']} kernels ({numerics.get('outcome')})"
 
 
+def _interpreter(machine: dict[str, Any]) -> str:
+    """Which build of Python ran, where the machine record says (records before it do not)."""
+    return f" ({machine['interpreter']})" if machine.get("interpreter") else ""
+
+
 def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) -> str:
     """The benchmark as BENCHMARKS.md; ``before``: an earlier run to compare the ratios with."""
     m, s = result["machine"], result["settings"]
@@ -29,7 +34,8 @@ def to_markdown(result: dict[str, Any], before: dict[str, Any] | None = None) ->
         "`baselines/results/bench.json`.",
         "",
         f"Machine: {m['cpu']}, {m['cores']} cores (shared: 1-min load {m['load_avg_1m']}), "
-        f"{m['os']}; Python {m['python']}, MuJoCo {m['mujoco']}, NumPy {m['numpy']}, "
+        f"{m['os']}; Python {m['python']}{_interpreter(m)}, MuJoCo {m['mujoco']}, "
+        f"NumPy {m['numpy']}, "
         f"Gymnasium {m['gymnasium']}{_kernels(m)}; commit {str(m.get('commit'))[:10]}"
         f"{' (uncommitted changes)' if m.get('dirty') else ''}; {m['date']}.",
         "",

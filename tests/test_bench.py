@@ -1,6 +1,8 @@
 """The benchmark runs end to end on one env and writes its JSON and markdown (no timed asserts)."""
 
 import json
+import os
+import sys
 
 from mp_gym.bench import ENV_KEYS, JSON_KEYS
 from mp_gym.cli import main
@@ -38,6 +40,10 @@ def test_bench_one_env_writes_json_and_markdown(tmp_path):
     assert env["replay_exact"] is True and env["deterministic"] is True
     for key in ("cpu", "cores", "python", "mujoco", "date", "commit", "dirty", "command"):
         assert key in result["machine"]
+    # which build of Python ran: its file (a venv's link resolved) and its build date
+    assert result["machine"]["interpreter"].startswith(
+        os.path.realpath(sys.executable) + ", built "
+    )
     assert result["machine"]["numerics"]["outcome"]  # the kernels the figures came from
     assert "GraspRobustness-Melfa-v0" in md.read_text()
 
