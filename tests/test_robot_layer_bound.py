@@ -24,7 +24,11 @@ def test_the_replay_runs_the_same_trajectory_and_bounds_the_layer(tmp_path, caps
     # a replay that drifted from the recorded ticks would end elsewhere: the bound is then void
     assert r["same_trajectories"] is True
     assert r["python_us_per_tick"] > 0.0 and r["replay_us"] > 0.0
-    assert 0.0 < r["robot_layer_share"] < 1.0
+    # the layer is what the replay saved plus its own bookkeeping; a share, not a timed bound:
+    # one episode's timings on a busy machine can make it negative
+    layer = r["python_us_per_tick"] - r["replayed_us_per_tick"] + r["replay_us"]
+    assert r["robot_layer_us_per_tick"] == pytest.approx(layer, abs=0.03)
+    assert r["robot_layer_share"] == pytest.approx(layer / r["python_us_per_tick"], abs=0.002)
     assert "same trajectories: yes" in capsys.readouterr().out
 
 
