@@ -2,8 +2,8 @@
 
 On a shared machine a tick's Python moves by a third within the hour (``docs/speed.md``), so a
 cut of a few percent needs many paired episodes to show (``baselines/ab_python.py``).
-Instructions are counted, not timed: valgrind's callgrind gives the same count for the same
-binaries, inputs and environment whatever else the machine runs. This counts the bench's
+Instructions are counted, not timed: valgrind's callgrind counts what the process executes,
+whatever else the machine runs. This counts the bench's
 scripted episodes (:func:`mp_gym.bench.scripted_actions`) twice under callgrind, once with only
 the warm-up episode and once with ``--episodes`` more after it, and divides the difference per
 shared object by the control ticks of those episodes::
@@ -13,14 +13,15 @@ shared object by the control ticks of those episodes::
     git worktree add /tmp/old REV && python baselines/tick_instructions.py ENV_ID --tree /tmp/old
 
 The counted process imports mp_gym from ``--tree`` (default: this checkout) and runs with a fixed
-``PYTHONHASHSEED``: with a random one, sets and dicts of strings iterate in another order each
-run, and the count moves by a few thousandths.
+``PYTHONHASHSEED`` (string sets and dicts iterating in one order). Counts still differ from run to
+run: three of one code spread over 0.9 % (``docs/speed.md``), so a count resolves a cut of 1 %
+or more.
 
 ``libmujoco`` is the physics; the rest (NumPy, the interpreter, MuJoCo's bindings, and libc and
 libm, most of whose count is MuJoCo's memset, memcpy and trigonometry) holds a tick's Python. A
 count is not a time: what an optimised interpreter saves (its code's layout, its calls) leaves the
-count as it was, and one NumPy call costs some 3,500 instructions, a Python call a few hundred.
-Needs ``valgrind`` and ``callgrind_annotate`` on the PATH; the two runs take about a minute.
+count as it was. Needs ``valgrind`` and ``callgrind_annotate`` on the PATH; the two runs, side by
+side, take about a minute and a half for three episodes.
 """
 
 from __future__ import annotations
@@ -115,15 +116,20 @@ def count(env_id: str, episodes: int, tree: Path = ROOT) -> dict:
     ):
         base, full = pool.map(lambda n: _counted(env_id, n, Path(tmp), tree), (0, episodes))
     (before, _), (after, ticks) = base, full
-    objects = {name: (after[name] - before.get(name, 0)) / ticks for name in after}
-    objects = {k: round(v) for k, v in sorted(objects.items(), key=lambda kv: -kv[1]) if v >= 1}
+    names = set(after) | set(before)
+    objects = {name: (after.get(name, 0) - before.get(name, 0)) / ticks for name in names}
+    # callgrind_annotate puts some functions under one library in one run and another in the
+    # next, so an object's difference can be negative: the totals count every one of them
     physics = sum(v for k, v in objects.items() if k.startswith(PHYSICS))
+    shown = sorted(
+        ((k, round(v)) for k, v in objects.items() if abs(v) >= 1), key=lambda kv: -kv[1]
+    )
     return {
         "ticks": ticks,
         "episodes": episodes,
-        "per_tick": objects,
-        "physics_per_tick": physics,
-        "outside_physics_per_tick": sum(objects.values()) - physics,
+        "per_tick": dict(shown),
+        "physics_per_tick": round(physics),
+        "outside_physics_per_tick": round(sum(objects.values()) - physics),
     }
 
 
